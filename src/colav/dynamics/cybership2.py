@@ -1,0 +1,287 @@
+r"""CyberShip II 3-DOF manoeuvring models (thesis §2.1, §3.2).
+
+Notation (Fossen 2021, SNAME): pose :math:`\eta = [x, y, \psi]` in the world frame (x north,
+y east, metres; :math:`\psi` clockwise from north), body velocity :math:`\nu = [u, v, r]` (surge,
+sway to starboard, yaw rate clockwise), generalised force :math:`\tau = [X, Y, N]`.
+
+.. math::
+
+    \dot\eta = R(\psi)\,\nu, \qquad M\dot\nu + C(\nu)\nu + D(\nu)\nu = \tau
+
+Two parameter sets are provided:
+
+``"reduced"`` (default)
+    The model the thesis agents were trained on (gym-auv, see ``anchor-gym-auv.md`` §1.2): linear
+    damping :math:`X_u, Y_v, Y_r, N_v, N_r` and only the rigid-body Coriolis terms
+    :math:`m u r` (sway) and :math:`m x_g u r` (yaw). Surge is decoupled:
+    :math:`(m - X_{\dot u})\dot u = X - (-X_u) u`.
+
+``"full"``
+    The model identified by Skjetne, Smogeli and Fossen (2004), "A nonlinear ship manoeuvering
+    model: Identification and adaptive control with experiments for a model ship", MIC 25(1):
+    cubic surge damping, quadratic (modulus) cross-flow damping, full rigid-body and added-mass
+    Coriolis :math:`C_{RB} + C_A` (Fossen 2021, Eq. 6.43/6.44 for 3 DOF).
+
+Scaling (documented choice)
+    The coefficients are those of the 1:70 laboratory model (length 1.255 m, Skjetne et al. 2004;
+    the thesis text prints 1.225 m). The thesis quotes full-scale figures (U_max = 10 m/s,
+    sensor range 1.5 km) which its predecessor obtained by reading one model metre as 10 m while
+    keeping seconds (gym-auv "simulation units"). colav keeps exactly that reading: **lengths are
+    scaled by** ``length_scale = 10`` **and time is not scaled**. Hence with the reduced model and
+    full thrust: top speed 10 m/s, surge time constant 25.8/2 = 12.9 s, and a steady turning radius
+    of about 90 m at full thrust and full yaw moment — the figures the thesis numbers imply. The
+    hull is the laboratory hull scaled the same way: 12.55 m long, 2.9 m beam. Internally the
+    right-hand side converts SI velocities to model units (divide by ``length_scale``), evaluates
+    the identified model, and converts back. Forces/moments stay in model units (N, N·m).
+
+Actuators (thesis §3.2: bow thruster neglected)
+    ``a ∈ [-1, 1]^2``; surge thrust ``X = thrust_max * clip(a0, 0, 1)`` (no reverse; a0 ≤ 0 means
+    zero thrust, following the action saturation rather than the predecessor's affine (a0+1)/2
+    remap, so that "no action" = zero vector = zero force) and yaw moment
+    ``N = moment_max * clip(a1, -1, 1)``; **a1 > 0 turns to starboard** (positive r).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import NamedTuple
+
+from colav.dynamics.integrators import INTEGRATORS
+
+
+@dataclass(frozen=True)
+class VesselConfig:
+    """Own-ship model and actuator configuration."""
+
+    model: str = "reduced"
+    """Parameter set: ``"reduced"`` (thesis agents, gym-auv) or ``"full"`` (Skjetne et al. 2004)
+    [-]. Source: issue 1; anchor-gym-auv.md §1.2."""
+    length_scale: float = 10.0
+    """Metres per model-scale metre; time is not scaled [m/m]. Source: thesis Table 3.3.2
+    (U_max 10 m/s) with the model's 1 m/s top speed; anchor-gym-auv.md §0."""
+    thrust_max: float = 2.0
+    """Maximum surge thrust at model scale [N]. Source: gym-auv ``thrust_max_auv`` (anchor §1.3),
+    gives u_ss = 1 m/s model = 10 m/s full scale with the reduced model."""
+    moment_max: float = 0.15
+    """Maximum yaw moment at model scale [N m]. Source: gym-auv ``moment_max_auv`` (anchor §1.3)."""
+    hull_length: float = 12.55
+    """Own-ship hull length overall, used for collision geometry and L_pp [m]. Source:
+    CyberShip II length 1.255 m (Skjetne et al. 2004) x length_scale."""
+    hull_beam: float = 2.9
+    """Own-ship hull beam [m]. Source: CyberShip II beam 0.29 m (Skjetne et al. 2004) x
+    length_scale."""
+    integrator: str = "rk4"
+    """Fixed-step integrator name: ``"rk4"`` or ``"euler"`` [-]. Source: issue 1 (RK4 or better)."""
+    sim_dt: float = 1.0
+    """Integrator step [s]. Source: colav choice. The reduced model's fastest eigenvalue is
+    |lambda| = 0.31 1/s at full speed, so RK4 at 1 s has |lambda h| = 0.31 and a local relative
+    error ~ (lambda h)^5/120 = 2e-5; docs/dynamics.md shows the convergence test. Use 0.25 s for
+    the ``full`` model (stiffer quadratic damping)."""
+
+    def __post_init__(self) -> None:
+        if self.model not in _PARAMS:
+            raise ValueError(f"unknown vessel model {self.model!r}; valid: {sorted(_PARAMS)}")
+        if self.integrator not in INTEGRATORS:
+            raise ValueError(
+                f"unknown integrator {self.integrator!r}; valid: {sorted(INTEGRATORS)}"
+            )
+        for name in ("length_scale", "thrust_max", "moment_max", "hull_length", "hull_beam",
+                     "sim_dt"):
+            val = getattr(self, name)
+            if not (isinstance(val, int | float) and math.isfinite(val) and val > 0):
+                raise ValueError(f"VesselConfig.{name} must be a positive finite number, got {val!r}")
+
+
+class VesselState(NamedTuple):
+    """Own-ship state in SI units (world frame x north, y east; body frame x fwd, y stbd)."""
+
+    x: float
+    """North position [m]."""
+    y: float
+    """East position [m]."""
+    psi: float
+    """Heading, clockwise from north, wrapped to [-pi, pi) [rad]."""
+    u: float
+    """Surge speed [m/s]."""
+    v: float
+    """Sway speed, positive to starboard [m/s]."""
+    r: float
+    """Yaw rate, positive clockwise (to starboard) [rad/s]."""
+
+    @property
+    def speed(self) -> float:
+        """Speed over ground sqrt(u^2 + v^2) [m/s]."""
+        return math.hypot(self.u, self.v)
+
+    @property
+    def course(self) -> float:
+        """Course over ground chi = psi + atan2(v, u) [rad] (thesis Eq. 2.1.7)."""
+        return self.psi + math.atan2(self.v, self.u)
+
+    @property
+    def velocity(self) -> tuple[float, float]:
+        """World-frame velocity (north, east) [m/s]."""
+        c, s = math.cos(self.psi), math.sin(self.psi)
+        return (self.u * c - self.v * s, self.u * s + self.v * c)
+
+
+@dataclass(frozen=True)
+class _Coefficients:
+    """Hydrodynamic coefficients at model scale (SI at 1:70, SNAME notation)."""
+
+    m: float = 23.8
+    x_g: float = 0.046
+    I_z: float = 1.760
+    X_udot: float = -2.0
+    Y_vdot: float = -10.0
+    Y_rdot: float = 0.0
+    N_vdot: float = 0.0
+    N_rdot: float = -1.0
+    X_u: float = 0.0
+    X_uu: float = 0.0     # X_|u|u
+    X_uuu: float = 0.0
+    Y_v: float = 0.0
+    Y_vv: float = 0.0     # Y_|v|v
+    Y_rv: float = 0.0     # Y_|r|v
+    Y_r: float = 0.0
+    Y_vr: float = 0.0     # Y_|v|r
+    Y_rr: float = 0.0     # Y_|r|r
+    N_v: float = 0.0
+    N_vv: float = 0.0     # N_|v|v
+    N_rv: float = 0.0     # N_|r|v
+    N_r: float = 0.0
+    N_vr: float = 0.0     # N_|v|r
+    N_rr: float = 0.0     # N_|r|r
+    full_coriolis: bool = False
+
+
+_PARAMS: dict[str, _Coefficients] = {
+    # gym-auv (anchor §1.1/§1.2): linear damping, partial Coriolis.
+    "reduced": _Coefficients(X_u=-2.0, Y_v=-7.0, Y_r=-0.1, N_v=-0.1, N_r=-0.5),
+    # Skjetne et al. (2004), Table of identified CyberShip II parameters.
+    "full": _Coefficients(
+        X_u=-0.72253, X_uu=-1.32742, X_uuu=-5.86643,
+        Y_v=-0.88965, Y_vv=-36.47287, Y_rv=-0.805, Y_r=-7.250, Y_vr=-0.845, Y_rr=-3.450,
+        N_v=0.03130, N_vv=3.95645, N_rv=0.130, N_r=-1.900, N_vr=0.080, N_rr=-0.750,
+        full_coriolis=True,
+    ),
+}
+
+
+class VesselModel:
+    """CyberShip II own-ship model: action -> tau -> integrated state.
+
+    ``step(state, action, dt)`` is pure: it returns a new :class:`VesselState` and never mutates
+    its inputs. ``derivative(state, tau)`` gives d(state)/dt in SI units.
+    """
+
+    def __init__(self, config: VesselConfig | None = None):
+        self.config = config or VesselConfig()
+        c = _PARAMS[self.config.model]
+        self.coefficients = c
+        m11 = c.m - c.X_udot
+        m22 = c.m - c.Y_vdot
+        m23 = c.m * c.x_g - c.Y_rdot
+        m32 = c.m * c.x_g - c.N_vdot
+        m33 = c.I_z - c.N_rdot
+        det = m22 * m33 - m23 * m32
+        # Inverse of M = [[m11, 0, 0], [0, m22, m23], [0, m32, m33]].
+        self._mi11 = 1.0 / m11
+        self._mi22, self._mi23 = m33 / det, -m23 / det
+        self._mi32, self._mi33 = -m32 / det, m22 / det
+        self.mass_matrix = ((m11, 0.0, 0.0), (0.0, m22, m23), (0.0, m32, m33))
+        self._integrate = INTEGRATORS[self.config.integrator]
+
+    # -- actuators -------------------------------------------------------------------------
+    def tau_from_action(self, a0: float, a1: float) -> tuple[float, float]:
+        """Saturated (surge thrust [N], yaw moment [N m]) at model scale from a ∈ [-1, 1]^2."""
+        cfg = self.config
+        thrust = cfg.thrust_max * min(max(a0, 0.0), 1.0)
+        moment = cfg.moment_max * min(max(a1, -1.0), 1.0)
+        return thrust, moment
+
+    # -- kinetics -----------------------------------------------------------------------------
+    def body_acceleration(self, u: float, v: float, r: float, thrust: float, moment: float):
+        """nu_dot at model scale for model-scale velocities (m/s, m/s, rad/s)."""
+        c = self.coefficients
+        au, av, ar = abs(u), abs(v), abs(r)
+        # Damping D(nu) nu (Skjetne et al. 2004 structure; reduced model has only linear terms).
+        d11 = -c.X_u - c.X_uu * au - c.X_uuu * u * u
+        d22 = -c.Y_v - c.Y_vv * av - c.Y_rv * ar
+        d23 = -c.Y_r - c.Y_vr * av - c.Y_rr * ar
+        d32 = -c.N_v - c.N_vv * av - c.N_rv * ar
+        d33 = -c.N_r - c.N_vr * av - c.N_rr * ar
+        fx = thrust - d11 * u
+        fy = -(d22 * v + d23 * r)
+        fn = moment - (d32 * v + d33 * r)
+        if c.full_coriolis:
+            # C_RB(nu) nu + C_A(nu) nu, Fossen (2021) Eq. 6.43-6.44 (3 DOF, x_g on the x axis).
+            m, xg = c.m, c.x_g
+            a_v = c.Y_vdot * v + 0.5 * (c.N_vdot + c.Y_rdot) * r
+            fx -= (-m * (xg * r + v) * r) + a_v * r
+            fy -= (m * u * r) + (-c.X_udot * u * r)
+            fn -= (m * (xg * r + v) * u - m * u * v) + (-a_v * u + c.X_udot * u * v)
+        else:
+            # Reduced model: only the m u r (sway) and m x_g u r (yaw) Coriolis terms.
+            fy -= c.m * u * r
+            fn -= c.m * c.x_g * u * r
+        return (
+            self._mi11 * fx,
+            self._mi22 * fy + self._mi23 * fn,
+            self._mi32 * fy + self._mi33 * fn,
+        )
+
+    def derivative(self, state, thrust: float, moment: float) -> tuple[float, ...]:
+        """d/dt of (x, y, psi, u, v, r) in SI units for model-scale (thrust, moment)."""
+        _, _, psi, u, v, r = state
+        scale = self.config.length_scale
+        du, dv, dr = self.body_acceleration(u / scale, v / scale, r, thrust, moment)
+        cs, sn = math.cos(psi), math.sin(psi)
+        return (u * cs - v * sn, u * sn + v * cs, r, du * scale, dv * scale, dr)
+
+    def step(self, state: VesselState, action, dt: float) -> VesselState:
+        """Advance ``state`` by ``dt`` seconds holding the saturated ``action`` constant.
+
+        ``dt`` is split into ``ceil(dt / sim_dt)`` equal integrator steps.
+        """
+        thrust, moment = self.tau_from_action(float(action[0]), float(action[1]))
+        n_sub = max(1, math.ceil(dt / self.config.sim_dt - 1e-9))
+        h = dt / n_sub
+        y = tuple(state)
+
+        def f(s):
+            return self.derivative(s, thrust, moment)
+
+        for _ in range(n_sub):
+            y = self._integrate(f, y, h)
+        psi = (y[2] + math.pi) % (2.0 * math.pi) - math.pi
+        return VesselState(y[0], y[1], psi, y[3], y[4], y[5])
+
+    # -- analytic helpers (used by tests and docs) ----------------------------------------------
+    @property
+    def surge_time_constant(self) -> float:
+        """(m - X_udot) / (-X_u) [s] (linear surge damping; exact for the reduced model)."""
+        c = self.coefficients
+        return (c.m - c.X_udot) / (-c.X_u)
+
+    def surge_step_response(self, t: float, thrust: float, u0: float = 0.0) -> float:
+        """Closed-form surge speed [m/s] for constant thrust (reduced model, first order)."""
+        c = self.coefficients
+        if c.X_uu or c.X_uuu:
+            raise NotImplementedError("closed form exists only for linear surge damping")
+        u_inf = thrust / (-c.X_u) * self.config.length_scale
+        return u_inf + (u0 - u_inf) * math.exp(-t / self.surge_time_constant)
+
+    @property
+    def top_speed(self) -> float:
+        """Steady surge speed at full thrust in straight motion [m/s] (root of d11(u) u = X_max)."""
+        c = self.coefficients
+        lo, hi = 0.0, 10.0
+        for _ in range(200):
+            mid = 0.5 * (lo + hi)
+            if (-c.X_u - c.X_uu * mid - c.X_uuu * mid * mid) * mid < self.config.thrust_max:
+                lo = mid
+            else:
+                hi = mid
+        return 0.5 * (lo + hi) * self.config.length_scale

@@ -1,0 +1,76 @@
+"""Planar geometry helpers in the colav frame.
+
+Frame (used everywhere in colav):
+
+* World frame: ``x`` north, ``y`` east, metres (a local NED plane).
+* Heading ``psi``: radians, clockwise from north (``0`` = north, ``pi/2`` = east).
+* Body frame: ``x`` forward, ``y`` to starboard.
+* Bearings and relative angles are positive to starboard (clockwise).
+
+All functions are pure and accept scalars or numpy arrays.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+TWO_PI = 2.0 * math.pi
+
+
+def wrap_angle(angle):
+    """Wrap an angle (rad) to ``[-pi, pi)``. Works on scalars and arrays."""
+    if isinstance(angle, float | int):
+        return (angle + math.pi) % TWO_PI - math.pi
+    return (np.asarray(angle) + np.pi) % TWO_PI - np.pi
+
+
+def heading_of(dx, dy):
+    """Direction (rad, clockwise from north) of the vector (dx north, dy east)."""
+    if isinstance(dx, float | int) and isinstance(dy, float | int):
+        return math.atan2(dy, dx)
+    return np.arctan2(dy, dx)
+
+
+def body_to_world(psi: float, points: np.ndarray) -> np.ndarray:
+    """Rotate body-frame points ``(..., 2)`` (forward, starboard) into world axes (north, east).
+
+    This is ``R(psi) @ p`` with ``R = [[cos, -sin], [sin, cos]]`` (Fossen 2021, Eq. 2.17 restricted
+    to yaw), which maps body ``x`` to heading ``psi`` and body ``y`` to ``psi + 90 deg``.
+    """
+    c, s = math.cos(psi), math.sin(psi)
+    pts = np.asarray(points, dtype=float)
+    out = np.empty_like(pts)
+    out[..., 0] = c * pts[..., 0] - s * pts[..., 1]
+    out[..., 1] = s * pts[..., 0] + c * pts[..., 1]
+    return out
+
+
+def world_to_body(psi: float, vectors: np.ndarray) -> np.ndarray:
+    """Inverse of :func:`body_to_world`: world vectors ``(..., 2)`` into (forward, starboard)."""
+    c, s = math.cos(psi), math.sin(psi)
+    v = np.asarray(vectors, dtype=float)
+    out = np.empty_like(v)
+    out[..., 0] = c * v[..., 0] + s * v[..., 1]
+    out[..., 1] = -s * v[..., 0] + c * v[..., 1]
+    return out
+
+
+def relative_bearing(own_x: float, own_y: float, own_psi: float, tx, ty):
+    """Bearing (rad, ``[-pi, pi)``, positive to starboard) of point(s) ``(tx, ty)`` from the own ship."""
+    return wrap_angle(heading_of(np.asarray(tx) - own_x, np.asarray(ty) - own_y) - own_psi)
+
+
+def ship_outline(length: float, beam: float) -> np.ndarray:
+    """Body-frame hull outline ``(5, 2)``: a rectangle with a pointed bow, centred on the origin.
+
+    Vertex order: stern-port, stern-starboard, shoulder-starboard, bow, shoulder-port. The bow is at
+    ``+length/2`` and the stern at ``-length/2``; the shoulders are at ``length/6``.
+    """
+    h, b = 0.5 * length, 0.5 * beam
+    shoulder = length / 6.0
+    return np.array(
+        [[-h, -b], [-h, b], [shoulder, b], [h, 0.0], [shoulder, -b]],
+        dtype=float,
+    )

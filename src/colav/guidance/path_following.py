@@ -1,0 +1,46 @@
+r"""Navigation features relative to the reference path (thesis Eq. 2.2.3-2.2.11, Table 3.3.3).
+
+* ``s`` — arc length of the closest path point :math:`\bar\omega` (windowed search, Eq. 2.2.7).
+* ``cross_track_error`` :math:`\epsilon` [m] — signed, **positive when the own ship is to the
+  right (starboard side) of the path** looking along it (Eq. 2.2.3, y-component).
+* ``heading_error`` :math:`\tilde\psi` [rad] — direction to the look-ahead point
+  :math:`p_d(\bar\omega + \Delta_{LA})` minus the heading (Eq. 2.2.9), wrapped to [-pi, pi);
+  positive means the look-ahead point lies to starboard.
+* ``lookahead_heading_error`` :math:`\tilde\psi_{LA}` [rad] — path angle at the look-ahead point
+  minus the heading (Eq. 2.2.11), wrapped.
+* ``progress`` — :math:`\bar\omega / L` in [0, 1].
+* ``goal_distance`` [m] — Euclidean distance to the path end.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+from colav.world.path import Path
+
+
+class NavFeatures(NamedTuple):
+    s: float
+    cross_track_error: float
+    heading_error: float
+    lookahead_heading_error: float
+    progress: float
+    goal_distance: float
+
+
+def _wrap(a: float) -> float:
+    return (a + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def navigate(path: Path, x: float, y: float, psi: float, s_prev: float | None,
+             lookahead: float, window: float = 300.0) -> NavFeatures:
+    """Compute :class:`NavFeatures` for a vessel at (x, y) with heading ``psi``."""
+    s = path.closest(x, y, s_prev, window)
+    eps = path.cross_track_error(x, y, s)
+    s_la = min(path.length, s + lookahead)
+    xl, yl = path.position(s_la)
+    psi_tilde = _wrap(math.atan2(yl - y, xl - x) - psi)
+    psi_la = _wrap(path.angle(s_la) - psi)
+    xe, ye = path.end
+    return NavFeatures(s, eps, psi_tilde, psi_la, s / path.length, math.hypot(xe - x, ye - y))

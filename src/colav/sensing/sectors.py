@@ -1,0 +1,154 @@
+r"""Sector partition, feasibility pooling and sector velocities (thesis §3.3.1.2, App. A).
+
+Logistic partition (Eq. 3.3.2, normalised)
+    With :math:`\sigma` the logistic function and ray centre fraction
+    :math:`q_i = (i + \tfrac12)/N`,
+
+    .. math::
+        \kappa(i) = \Big\lfloor D\,\frac{\sigma(\gamma_C (q_i - \tfrac12)) - \sigma(-\gamma_C/2)}
+                                       {1 - 2\sigma(-\gamma_C/2)} \Big\rfloor .
+
+    The thesis prints the numerator only; dividing by its range makes the last sector full width
+    and, with the half-step ray offset, makes the partition exactly mirror-symmetric: the bow
+    sector is centred on the bow and sector ``k`` mirrors sector ``D-1-k``. Sector 0 starts just
+    port of astern and indices increase clockwise (port → bow → starboard).
+
+Feasibility pooling (App. A, Algorithm 1)
+    For each sector with rays :math:`x_1..x_n` and candidates :math:`x_c` in ascending order, an
+    arc :math:`d = \theta x_c` is credited while scanning the sector's rays: ``+d`` for a ray that
+    reaches beyond :math:`x_c`, ``+d/2`` for a blocking ray (after which the accumulator resets to
+    0), starting from ``d/2``. If the accumulator ever exceeds the width ``W`` an opening exists
+    at :math:`x_c`. The pooled distance is the first candidate without an opening, or the sector's
+    largest reading if every candidate has one. This is our reading of the printed (garbled)
+    listing; :func:`feasibility_pooling_reference` is that listing line by line and the tests
+    check the vectorised version against it.
+
+Sector velocity (Fig. 3.3.2)
+    The velocity of the obstacle returned by the sector's closest ray, decomposed on the sector's
+    centre line (mean bearing of its rays): ``v_y`` along the line, **positive towards the own
+    ship**; ``v_x`` across it, **positive clockwise** around the own ship. Absolute (over-ground)
+    velocities, as AIS provides them. Static returns give (0, 0).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+
+def sector_partition(n_rays: int, n_sectors: int, gamma_c: float) -> np.ndarray:
+    """Sector index ``kappa(i)`` of each ray, shape ``(n_rays,)``, values in ``[0, n_sectors)``."""
+    q = (np.arange(n_rays) + 0.5) / n_rays
+    sig = lambda z: 1.0 / (1.0 + np.exp(-z))  # noqa: E731
+    lo = sig(-gamma_c / 2.0)
+    f = n_sectors * (sig(gamma_c * (q - 0.5)) - lo) / (1.0 - 2.0 * lo)
+    kappa = np.floor(f).astype(np.intp)
+    kappa = np.clip(kappa, 0, n_sectors - 1)
+    # Exact mirror symmetry also when f(i) hits an integer in floating point.
+    half = n_rays // 2
+    kappa[half:] = n_sectors - 1 - kappa[:half][::-1]
+    if np.any(np.diff(kappa) < 0) or len(np.unique(kappa)) != n_sectors:
+        raise ValueError(
+            f"gamma_c={gamma_c} leaves empty sectors for N={n_rays}, D={n_sectors}"
+        )
+    return kappa
+
+
+def feasibility_pooling_reference(x, width: float, theta: float) -> float:
+    """Algorithm 1 (thesis App. A) for one sector, as printed, in plain Python (test oracle)."""
+    x = list(map(float, x))
+    for i in sorted(range(len(x)), key=lambda k: x[k]):
+        d = theta * x[i]
+        y = d / 2.0
+        found = False
+        for j in range(len(x)):
+            if x[j] > x[i]:
+                y += d
+                if y > width:
+                    found = True
+                    break
+            else:
+                y += d / 2.0
+                if y > width:
+                    found = True
+                    break
+                y = 0.0
+        if not found:
+            return x[i]
+    return max(x)
+
+
+class SectorPooler:
+    """Precomputed sector layout; pools a full ray scan in a few vectorised numpy calls."""
+
+    def __init__(self, n_rays: int, n_sectors: int, gamma_c: float, width: float,
+                 max_range: float):
+        self.n_rays, self.n_sectors = n_rays, n_sectors
+        self.width, self.max_range = float(width), float(max_range)
+        self.theta = 2.0 * math.pi / n_rays
+        self.kappa = sector_partition(n_rays, n_sectors, gamma_c)
+        self.sizes = np.bincount(self.kappa, minlength=n_sectors)
+        self.starts = np.concatenate([[0], np.cumsum(self.sizes)[:-1]])
+        n_max = int(self.sizes.max())
+        idx = self.starts[:, None] + np.arange(n_max)[None, :]
+        self.pad = np.arange(n_max)[None, :] >= self.sizes[:, None]
+        self.index = np.where(self.pad, n_rays, idx)  # n_rays -> sentinel slot
+        bearings = -math.pi + (np.arange(n_rays) + 0.5) * self.theta
+        self.centre = np.bincount(self.kappa, weights=bearings) / self.sizes
+        self._x_open = self.width / self.theta
+
+    def pool(self, distance: np.ndarray) -> np.ndarray:
+        """Feasibility-pooled distance per sector ``(D,)`` [m]."""
+        x = distance
+        # A candidate beyond W / theta always has an opening (one free ray gives y >= d > W, and
+        # with no free ray the first blocker gives y = d/2 + d/2 > W), so only nearer ones are
+        # tested. This is exact, not an approximation (tests compare with the reference).
+        hits = np.flatnonzero(x <= self._x_open)
+        if hits.size == 0:
+            return np.maximum.reduceat(x, self.starts)
+        pooled = np.maximum.reduceat(x, self.starts)
+        k = self.kappa[hits]
+        xc = x[hits]
+        xe = np.append(x, -np.inf)                 # sentinel for padding
+        rows = xe[self.index[k]]                   # (n_c, n_max)
+        real = ~self.pad[k]
+        free = rows > xc[:, None]
+        blocked = real & ~free
+        d = (self.theta * xc)[:, None]
+        inc = np.where(free, d, 0.5 * d) * real
+        s = np.cumsum(inc, axis=1)
+        base = np.maximum.accumulate(np.where(blocked, s, 0.0), axis=1)
+        base = np.concatenate([np.zeros((len(xc), 1)), base[:, :-1]], axis=1)
+        y = s - base + np.where(base == 0.0, 0.5 * d, 0.0)
+        found = np.any((y > self.width) & real, axis=1)
+        nf = ~found
+        if np.any(nf):
+            np.minimum.at(pooled, k[nf], xc[nf])
+        return pooled
+
+    def velocities(self, psi: float, distance: np.ndarray, velocity: np.ndarray,
+                   moving: np.ndarray) -> np.ndarray:
+        """Sector velocities ``(D, 2)`` as (v_x clockwise, v_y towards own ship) [m/s]."""
+        out = np.zeros((self.n_sectors, 2))
+        if not np.any(moving):
+            return out
+        xe = np.append(distance, np.inf)
+        j = self.index[np.arange(self.n_sectors), np.argmin(xe[self.index], axis=1)]
+        sel = moving[j]
+        if not np.any(sel):
+            return out
+        js = j[sel]
+        phi = self.centre[sel] + psi
+        c, s = np.cos(phi), np.sin(phi)
+        vn, ve = velocity[js, 0], velocity[js, 1]
+        out[sel, 0] = -vn * s + ve * c
+        out[sel, 1] = -(vn * c + ve * s)
+        return out
+
+
+def feasibility_pooling(distance, n_sectors: int = 9, gamma_c: float = 10.0,
+                        width: float = 25.1, max_range: float = 1500.0) -> np.ndarray:
+    """Convenience wrapper: pool a full ray scan (builds the layout each call)."""
+    d = np.asarray(distance, float)
+    return SectorPooler(len(d), n_sectors, gamma_c, width, max_range).pool(d)
