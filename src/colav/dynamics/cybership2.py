@@ -75,9 +75,9 @@ class VesselConfig:
     """Fixed-step integrator name: ``"rk4"`` or ``"euler"`` [-]. Source: issue 1 (RK4 or better)."""
     sim_dt: float = 1.0
     """Integrator step [s]. Source: colav choice. The reduced model's fastest eigenvalue is
-    |lambda| = 0.31 1/s at full speed, so RK4 at 1 s has |lambda h| = 0.31 and a local relative
-    error ~ (lambda h)^5/120 = 2e-5; docs/dynamics.md shows the convergence test. Use 0.25 s for
-    the ``full`` model (stiffer quadratic damping)."""
+    |lambda| = 0.31 1/s at full speed, so RK4 at 1 s has |lambda h| = 0.31; over a 120 s
+    manoeuvre the position differs from a 1/64 s reference by 2.5 mm (full model: 1.8 mm),
+    see docs/dynamics.md."""
 
     def __post_init__(self) -> None:
         if self.model not in _PARAMS:

@@ -91,9 +91,8 @@ def _expand_pairs(lo: np.ndarray, hi: np.ndarray, n_rays: int):
         empty = np.zeros(0, dtype=np.intp)
         return empty, empty
     owner = np.repeat(np.arange(len(lo)), counts)
-    first = np.cumsum(counts) - counts
-    ray = (np.repeat(lo, counts) + (np.arange(total) - np.repeat(first, counts))) % n_rays
-    return owner, ray
+    shift = lo - (np.cumsum(counts) - counts)
+    return owner, (np.arange(total) + shift[owner]) % n_rays
 
 
 def cast_rays(
@@ -127,84 +126,94 @@ def cast_rays(
     moving = np.zeros(n_rays, bool)
     static = np.zeros(n_rays, bool)
     target = np.full(n_rays, -1, dtype=np.intp)
-    pair_ray, pair_t, pair_owner_kind = [], [], []  # kind: 0 circle, 1 segment
 
+    # 1. Range culling and angular interval [lo, hi] (ray indices) of every obstacle.
+    los, his = [], []
+    n_circ = 0
     if circle_centers is not None and len(circle_centers):
-        dx = circle_centers[:, 0] - x
-        dy = circle_centers[:, 1] - y
-        d = np.hypot(dx, dy)
-        keep = np.flatnonzero(d - circle_radii < max_range)
-        if keep.size:
-            dx, dy, d, rad = dx[keep], dy[keep], d[keep], circle_radii[keep]
-            inside = d <= rad
-            half = np.where(inside, math.pi, np.arcsin(np.minimum(rad / np.maximum(d, 1e-12), 1.0)))
-            centre = np.arctan2(dy, dx) - psi
-            lo = np.ceil((centre - half - theta0) * inv_step).astype(np.intp)
-            hi = np.floor((centre + half - theta0) * inv_step).astype(np.intp)
-            hi = np.minimum(hi, lo + n_rays - 1)
-            owner, ray = _expand_pairs(lo, hi, n_rays)
-            if ray.size:
-                phi = theta0 + ray * step + psi
-                c, s = np.cos(phi), np.sin(phi)
-                b = dx[owner] * c + dy[owner] * s
-                disc = b * b - (d[owner] ** 2 - rad[owner] ** 2)
-                root = np.sqrt(np.maximum(disc, 0.0))
-                t = np.where(inside[owner], 0.0, b - root)
-                ok = (disc >= 0.0) & (t >= 0.0) & (t < max_range)
-                pair_ray.append(ray[ok])
-                pair_t.append(t[ok])
-                pair_owner_kind.append(np.full(int(ok.sum()), -1, dtype=np.intp))
-
-    seg_pairs = None
+        cdx = circle_centers[:, 0] - x
+        cdy = circle_centers[:, 1] - y
+        cd = np.hypot(cdx, cdy)
+        ck = np.flatnonzero(cd - circle_radii < max_range)
+        if ck.size:
+            cdx, cdy, cd, rad = cdx[ck], cdy[ck], cd[ck], circle_radii[ck]
+            inside = cd <= rad
+            half = np.where(inside, math.pi,
+                            np.arcsin(np.minimum(rad / np.maximum(cd, 1e-12), 1.0)))
+            centre = np.arctan2(cdy, cdx) - psi - theta0
+            lo = np.ceil((centre - half) * inv_step).astype(np.intp)
+            los.append(lo)
+            his.append(np.minimum(np.floor((centre + half) * inv_step).astype(np.intp),
+                                  lo + n_rays - 1))
+            n_circ = ck.size
+    n_seg = 0
     if seg_a is not None and len(seg_a):
         ax, ay = seg_a[:, 0] - x, seg_a[:, 1] - y
         bx, by = seg_b[:, 0] - x, seg_b[:, 1] - y
         ex, ey = bx - ax, by - ay
         mid = np.hypot(0.5 * (ax + bx), 0.5 * (ay + by))
-        keep = np.flatnonzero(mid - 0.5 * np.hypot(ex, ey) < max_range)
-        if keep.size:
-            ax, ay, bx, by, ex, ey = ax[keep], ay[keep], bx[keep], by[keep], ex[keep], ey[keep]
-            ang_a = np.arctan2(ay, ax) - psi
+        sk = np.flatnonzero(mid - 0.5 * np.hypot(ex, ey) < max_range)
+        if sk.size:
+            ax, ay, bx, by, ex, ey = ax[sk], ay[sk], bx[sk], by[sk], ex[sk], ey[sk]
+            ang_a = np.arctan2(ay, ax) - psi - theta0
             delta = np.arctan2(ax * by - ay * bx, ax * bx + ay * by)  # signed angle a -> b
-            start = np.where(delta >= 0.0, ang_a, ang_a + delta)
-            lo = np.ceil((start - theta0) * inv_step - 1e-9).astype(np.intp)
-            hi = np.floor((start + np.abs(delta) - theta0) * inv_step + 1e-9).astype(np.intp)
-            owner, ray = _expand_pairs(lo, hi, n_rays)
-            if ray.size:
-                phi = theta0 + ray * step + psi
-                c, s = np.cos(phi), np.sin(phi)
-                exo, eyo, axo, ayo = ex[owner], ey[owner], ax[owner], ay[owner]
-                den = c * eyo - s * exo                      # cross(ray_dir, e)
-                with np.errstate(divide="ignore", invalid="ignore"):
-                    t = (axo * eyo - ayo * exo) / den        # cross(a, e) / cross(r, e)
-                    u = (axo * s - ayo * c) / den            # cross(a, r) / cross(r, e)
-                ok = (np.abs(den) > 1e-12) & (t >= 0.0) & (t < max_range) & (u >= -1e-9) \
-                    & (u <= 1.0 + 1e-9)
-                pair_ray.append(ray[ok])
-                pair_t.append(t[ok])
-                pair_owner_kind.append(keep[owner[ok]])
-                seg_pairs = True
+            first = np.where(delta >= 0.0, ang_a, ang_a + delta)
+            los.append(np.ceil(first * inv_step - 1e-9).astype(np.intp))
+            his.append(np.floor((first + np.abs(delta)) * inv_step + 1e-9).astype(np.intp))
+            n_seg = sk.size
+    if not los:
+        return RayScan(dist, velocity, moving, static, target)
 
-    if pair_ray:
-        rays = np.concatenate(pair_ray) if len(pair_ray) > 1 else pair_ray[0]
-        ts = np.concatenate(pair_t) if len(pair_t) > 1 else pair_t[0]
-        owners = np.concatenate(pair_owner_kind) if len(pair_owner_kind) > 1 \
-            else pair_owner_kind[0]
-        if rays.size:
-            np.minimum.at(dist, rays, ts)
-            win = ts <= dist[rays]
-            wr, wo = rays[win], owners[win]
-            is_seg = wo >= 0
-            static[wr[~is_seg]] = True
-            if seg_pairs:
-                sr, so = wr[is_seg], wo[is_seg]
-                tgt = seg_target[so] if seg_target is not None else np.full(len(so), -1)
-                mv = tgt >= 0
-                static[sr[~mv]] = True
-                moving[sr[mv]] = True
-                target[sr[mv]] = tgt[mv]
-                if seg_velocity is not None:
-                    velocity[sr] = seg_velocity[so]
-                # A ray can tie between a static and a moving return; moving wins.
-                static &= ~moving
+    # 2. One expansion into (obstacle, ray) pairs for circles and segments together.
+    lo = los[0] if len(los) == 1 else np.concatenate(los)
+    hi = his[0] if len(his) == 1 else np.concatenate(his)
+    owner, ray = _expand_pairs(lo, hi, n_rays)
+    if ray.size == 0:
+        return RayScan(dist, velocity, moving, static, target)
+    phi = theta0 + psi + ray * step
+    c, s = np.cos(phi), np.sin(phi)
+    t = np.full(ray.size, np.inf)
+
+    # 3. Analytic intersections.
+    is_circ = owner < n_circ
+    if n_circ:
+        ci = np.flatnonzero(is_circ)
+        o = owner[ci]
+        bproj = cdx[o] * c[ci] + cdy[o] * s[ci]
+        disc = bproj * bproj - (cd[o] ** 2 - rad[o] ** 2)
+        tc = np.where(inside[o], 0.0, bproj - np.sqrt(np.maximum(disc, 0.0)))
+        t[ci] = np.where((disc >= 0.0) & (tc >= 0.0), tc, np.inf)
+    if n_seg:
+        si = np.flatnonzero(~is_circ) if n_circ else np.arange(ray.size)
+        o = owner[si] - n_circ
+        cs, ss = c[si], s[si]
+        exo, eyo, axo, ayo = ex[o], ey[o], ax[o], ay[o]
+        den = cs * eyo - ss * exo                        # cross(ray_dir, e)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ts = (axo * eyo - ayo * exo) / den           # cross(a, e) / cross(r, e)
+            us = (axo * ss - ayo * cs) / den             # cross(a, r) / cross(r, e)
+        ok = (np.abs(den) > 1e-12) & (ts >= 0.0) & (us >= -1e-9) & (us <= 1.0 + 1e-9)
+        t[si] = np.where(ok, ts, np.inf)
+
+    # 4. Nearest return per ray; attributes from the winning pair.
+    hit = t < max_range
+    ray, t, owner = ray[hit], t[hit], owner[hit]
+    if ray.size == 0:
+        return RayScan(dist, velocity, moving, static, target)
+    np.minimum.at(dist, ray, t)
+    win = t <= dist[ray]
+    wr, wo = ray[win], owner[win]
+    seg_win = wo >= n_circ
+    static[wr[~seg_win]] = True
+    if n_seg and np.any(seg_win):
+        sr = wr[seg_win]
+        so = sk[wo[seg_win] - n_circ]
+        tgt = seg_target[so] if seg_target is not None else np.full(len(so), -1)
+        mv = tgt >= 0
+        static[sr[~mv]] = True
+        moving[sr[mv]] = True
+        target[sr[mv]] = tgt[mv]
+        if seg_velocity is not None:
+            velocity[sr] = seg_velocity[so]
+        static &= ~moving  # a ray tying between a static and a moving return counts as moving
     return RayScan(dist, velocity, moving, static, target)

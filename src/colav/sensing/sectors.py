@@ -108,9 +108,18 @@ class SectorPooler:
         if hits.size == 0:
             return np.maximum.reduceat(x, self.starts)
         pooled = np.maximum.reduceat(x, self.starts)
+        xe = np.append(x, -np.inf)                 # sentinel for padding
+        # Quick accept: rays with no return are free for every candidate < S_r, so a run of K
+        # of them gives y >= K d; candidates with K d > W certainly have an opening.
+        nohit = xe[self.index] >= self.max_range
+        cs = np.cumsum(nohit, axis=1)
+        longest = (cs - np.maximum.accumulate(np.where(nohit, 0, cs), axis=1)).max(axis=1)
         k = self.kappa[hits]
         xc = x[hits]
-        xe = np.append(x, -np.inf)                 # sentinel for padding
+        undecided = self.theta * xc * longest[k] <= self.width
+        if not np.any(undecided):
+            return pooled
+        k, xc = k[undecided], xc[undecided]
         rows = xe[self.index[k]]                   # (n_c, n_max)
         real = ~self.pad[k]
         free = rows > xc[:, None]
