@@ -279,10 +279,16 @@ def test_hairpin_windowed_vs_global_closest(hairpin):
     s_win = p.closest(500.0, 110.0, s_prev=500.0)
     assert s_win < 2000.0
     assert s_win == pytest.approx(500.0, abs=0.5)
-    # CTE: on the first leg (north-bound) the point is east = +110; seen from the return leg
-    # (south-bound) it is east = port = -90.
+    # CTE: the hairpin turns to starboard, so a point between the legs is on the starboard side
+    # of both: east of the north-bound first leg (+110) and west of the south-bound return leg
+    # (+90). A point outside the hairpin, west of the first leg, is to port of it.
     assert p.cross_track_error(500.0, 110.0, s_win) == pytest.approx(110.0, abs=0.5)
-    assert p.cross_track_error(500.0, 110.0, s_glob) == pytest.approx(-90.0, abs=0.5)
+    assert p.cross_track_error(500.0, 110.0, s_glob) == pytest.approx(90.0, abs=0.5)
+    s_w = p.closest(500.0, -30.0)
+    assert p.cross_track_error(500.0, -30.0, s_w) == pytest.approx(-30.0, abs=0.5)
+    s_e = p.closest(500.0, 230.0)
+    assert s_e > 2000.0
+    assert p.cross_track_error(500.0, 230.0, s_e) == pytest.approx(-30.0, abs=0.5)
     # navigate uses the window too.
     assert navigate(p, 500.0, 110.0, 0.0, 500.0, 100.0).s == pytest.approx(500.0, abs=0.5)
     assert navigate(p, 500.0, 110.0, 0.0, None, 100.0).s == pytest.approx(s_return_500, abs=0.5)
