@@ -231,6 +231,21 @@ def test_circular_path(direction):
             assert p.cross_track_error(*inside, s_in) == pytest.approx(direction * d, abs=0.5)
 
 
+@pytest.mark.parametrize("direction", [1, -1])
+def test_circular_path_angle_is_continuous_through_south(direction):
+    """The tangent passes through south (+-pi) on both circles; between table nodes the angle
+    must still interpolate smoothly (curvature 1/R), not through zero."""
+    p = circle_path(direction)
+    s = np.arange(0.0, p.length, 0.37)
+    a = np.array([p.angle(q) for q in s])
+    assert np.all((a >= -math.pi) & (a < math.pi))
+    assert np.any(np.abs(a) > math.pi - 0.01)  # it does pass through south
+    da = (np.diff(a) + math.pi) % (2 * math.pi) - math.pi
+    # PCHIP is only C1: its curvature varies between waypoints, hence the loose bound.
+    assert np.all(direction * da > 0)
+    np.testing.assert_allclose(da, direction * 0.37 / R_CIRCLE, atol=1e-3)
+
+
 def test_circular_path_navigation_heading_errors():
     """A clockwise-travelling vessel on a clockwise circle, heading along the local tangent: the
     look-ahead point and the look-ahead tangent both lie to starboard (positive errors)."""
@@ -289,6 +304,13 @@ def test_hairpin_windowed_vs_global_closest(hairpin):
     s_e = p.closest(500.0, 230.0)
     assert s_e > 2000.0
     assert p.cross_track_error(500.0, 230.0, s_e) == pytest.approx(-30.0, abs=0.5)
+    # And the other way round: tracking on the return leg, a point nearer the first leg stays on
+    # the return leg.
+    s_back = p.closest(500.0, 90.0, s_prev=s_return_500)
+    assert s_back > 2000.0
+    assert s_back == pytest.approx(s_return_500, abs=0.5)
+    assert p.closest(500.0, 90.0, s_prev=s_return_500, window=50.0) == pytest.approx(
+        s_return_500, abs=0.5)
     # navigate uses the window too.
     assert navigate(p, 500.0, 110.0, 0.0, 500.0, 100.0).s == pytest.approx(500.0, abs=0.5)
     assert navigate(p, 500.0, 110.0, 0.0, None, 100.0).s == pytest.approx(s_return_500, abs=0.5)

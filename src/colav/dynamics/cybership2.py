@@ -245,6 +245,8 @@ class VesselModel:
 
         ``dt`` is split into ``ceil(dt / sim_dt)`` equal integrator steps.
         """
+        if not (dt > 0.0 and math.isfinite(dt)):
+            raise ValueError(f"dt must be positive and finite, got {dt!r}")
         thrust, moment = self.tau_from_action(float(action[0]), float(action[1]))
         n_sub = max(1, math.ceil(dt / self.config.sim_dt - 1e-9))
         h = dt / n_sub
