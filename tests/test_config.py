@@ -15,9 +15,12 @@ from colav.dynamics.cybership2 import VesselConfig
 from colav.envs.colav_env import EnvConfig
 from colav.envs.scenarios import TrafficConfig
 from colav.rewards.base import RewardConfig
+from colav.rewards.qualitative import QualitativeConfig
+from colav.rewards.risk import RiskConfig
 from colav.sensing.rangefinder import SensorConfig
 
-CONFIGS = [VesselConfig, SensorConfig, TrafficConfig, RewardConfig, EnvConfig]
+CONFIGS = [VesselConfig, SensorConfig, TrafficConfig, RewardConfig, EnvConfig,
+           QualitativeConfig, RiskConfig]
 
 
 def field_docstrings(cls) -> dict[str, str]:

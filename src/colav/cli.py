@@ -43,6 +43,16 @@ def _cmd_rollout(args) -> int:
     return 0
 
 
+def _cmd_plot(args) -> int:
+    if args.what == "rewards":
+        from colav.plotting.reward_figures import write_all
+
+        for path in write_all(args.out):
+            print(path)
+        return 0
+    raise SystemExit(f"unknown plot {args.what!r}")
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="colav",
@@ -62,6 +72,12 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("--episodes", type=int, default=3, help="number of episodes (default 3)")
     s.add_argument("--seed", type=int, default=0, help="seed of the first episode (default 0)")
     s.set_defaults(func=_cmd_rollout)
+    s = sub.add_parser("plot", help="write figures (PNG): 'rewards' reproduces the thesis "
+                                    "reward figures 3.4.1b-3.5.5 (needs the render extra)")
+    s.add_argument("what", choices=["rewards"], help="which figure set")
+    s.add_argument("--out", default="figures/rewards", help="output directory "
+                                                            "(default figures/rewards)")
+    s.set_defaults(func=_cmd_plot)
     return p
 
 

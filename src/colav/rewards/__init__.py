@@ -1,4 +1,8 @@
-"""Reward designs, selectable by name (``reward=`` argument of the colav envs)."""
+"""Reward designs, selectable by name (``reward=`` argument of the colav envs).
+
+``"path"`` (path following only), ``"qualitative"`` (thesis §3.4) and ``"risk"`` (thesis §3.5);
+see docs/rewards.md.
+"""
 
 from colav.rewards.base import (
     REWARDS,
@@ -9,6 +13,12 @@ from colav.rewards.base import (
     make_reward,
     path_reward,
 )
+from colav.rewards.qualitative import QualitativeConfig, QualitativeReward
+from colav.rewards.risk import RiskConfig, RiskReward
 
-__all__ = ["REWARDS", "RewardConfig", "RewardDesign", "RewardTerms", "Transition",
-           "make_reward", "path_reward"]
+REWARDS["qualitative"] = QualitativeReward
+REWARDS["risk"] = RiskReward
+
+__all__ = ["REWARDS", "QualitativeConfig", "QualitativeReward", "RewardConfig", "RewardDesign",
+           "RewardTerms", "RiskConfig", "RiskReward", "Transition", "make_reward",
+           "path_reward"]

@@ -34,7 +34,7 @@ class RewardConfig:
     gamma_e: float = 0.005
     """Cross-track scaling gamma_eps [1/m]. Source: Table 3.4.1 prints 0.5 and the caption of
     Fig. 3.4.1 0.05, both per 10 m simulator unit in the predecessor (0.05/unit = 0.005/m,
-    anchor §5.1, §5.5 item 6); 0.5/unit would make the term vanish 10 m off the path."""
+    anchor §5.1, §5.5 item 6); 0.5 per metre would make the term vanish about 6 m off the path."""
     r_exists: float = -1.0
     """Living penalty r_exists [-]. Source: thesis §3.4.1, Table 3.4.1."""
     r_collision: float = -10000.0
@@ -91,7 +91,8 @@ class RewardDesign:
     def __init__(self, config: RewardConfig | None = None, **kwargs):
         self.config = config or RewardConfig()
         if kwargs:
-            raise ConfigError(f"unknown reward options {sorted(kwargs)} for {self.name!r}")
+            raise ConfigError(f"unknown reward options {sorted(kwargs)} for {self.name!r}; "
+                              f"valid keys: config")
 
     def colav_terms(self, tr: Transition) -> tuple[float, float, float]:
         raise NotImplementedError

@@ -40,7 +40,8 @@ class SensorConfig:
     """Number of sectors D [-]. Source: thesis Table 3.3.2 and Eq. 3.3.2."""
     gamma_c: float = 10.0
     """Logistic partition steepness gamma_C of Eq. 3.3.2 [-]. Source: the caption's 0.13 is a typo
-    (it puts nearly all rays in one sector); 10 reproduces Fig. 3.3.1 and matches the
+    (with the printed, un-normalised formula it leaves sectors empty; with ours it gives a
+    uniform partition, not the bow-dense one of Fig. 3.3.1); 10 reproduces Fig. 3.3.1 and the
     predecessor's sector sizes (anchor §3.3). See docs/sensing.md."""
     feasibility_width: float = 25.1
     """Width W that an opening must exceed in feasibility pooling [m]. Source: thesis App. A names
@@ -121,7 +122,7 @@ def cast_rays(
     step = 2.0 * math.pi / n_rays
     theta0 = -math.pi + 0.5 * step  # body bearing of ray 0
     inv_step = 1.0 / step
-    dist = np.full(n_rays, max_range)
+    dist = np.full(n_rays, float(max_range))
     velocity = np.zeros((n_rays, 2))
     moving = np.zeros(n_rays, bool)
     static = np.zeros(n_rays, bool)
@@ -214,6 +215,6 @@ def cast_rays(
         moving[sr[mv]] = True
         target[sr[mv]] = tgt[mv]
         if seg_velocity is not None:
-            velocity[sr] = seg_velocity[so]
+            velocity[sr[mv]] = seg_velocity[so[mv]]
         static &= ~moving  # a ray tying between a static and a moving return counts as moving
     return RayScan(dist, velocity, moving, static, target)

@@ -13,15 +13,23 @@ Logistic partition (Eq. 3.3.2, normalised)
     sector is centred on the bow and sector ``k`` mirrors sector ``D-1-k``. Sector 0 starts just
     port of astern and indices increase clockwise (port → bow → starboard).
 
-Feasibility pooling (App. A, Algorithm 1)
-    For each sector with rays :math:`x_1..x_n` and candidates :math:`x_c` in ascending order, an
-    arc :math:`d = \theta x_c` is credited while scanning the sector's rays: ``+d`` for a ray that
-    reaches beyond :math:`x_c`, ``+d/2`` for a blocking ray (after which the accumulator resets to
-    0), starting from ``d/2``. If the accumulator ever exceeds the width ``W`` an opening exists
-    at :math:`x_c`. The pooled distance is the first candidate without an opening, or the sector's
-    largest reading if every candidate has one. This is our reading of the printed (garbled)
-    listing; :func:`feasibility_pooling_reference` is that listing line by line and the tests
-    check the vectorised version against it.
+Feasibility pooling (App. A, Algorithm 1), symmetric reading
+    For each sector with rays :math:`x_1..x_n` and candidates :math:`x_c` in ascending order, a
+    ray is *free* if it reaches beyond :math:`x_c`. An opening is a maximal run of ``k >= 0``
+    consecutive free rays; it spans the ``k + 1`` ray spacings between the two rays (or sector
+    edges) that bound it, i.e. an arc :math:`(k + 1)\,d` with :math:`d = \theta x_c`. If some
+    opening is wider than ``W`` the vessel can pass :math:`x_c`; the pooled distance is the
+    first candidate without such an opening, or the sector's largest reading if every candidate
+    has one.
+
+    The printed listing is garbled: it credits ``d/2`` at the start of the sector, ``d`` per
+    free ray and ``d/2`` at a blocking ray before resetting to 0, so a gap is worth
+    ``(k + 1) d`` at the sector start, ``(k + 1/2) d`` in the middle and ``k d`` at the end —
+    the result depends on the scan direction and a mirrored scene is not pooled as the mirror
+    image. We reset to ``d/2`` after a blocker and check the run that ends at the sector edge,
+    which gives every opening its symmetric width ``(k + 1) d``.
+    :func:`feasibility_pooling_reference` is that loop written out plainly; the tests check the
+    vectorised :meth:`SectorPooler.pool` against it and check mirror symmetry.
 
 Sector velocity (Fig. 3.3.2)
     The velocity of the obstacle returned by the sector's closest ray, decomposed on the sector's
@@ -56,7 +64,7 @@ def sector_partition(n_rays: int, n_sectors: int, gamma_c: float) -> np.ndarray:
 
 
 def feasibility_pooling_reference(x, width: float, theta: float) -> float:
-    """Algorithm 1 (thesis App. A) for one sector, as printed, in plain Python (test oracle)."""
+    """Algorithm 1 (thesis App. A), symmetric reading, for one sector in plain Python (oracle)."""
     x = list(map(float, x))
     for i in sorted(range(len(x)), key=lambda k: x[k]):
         d = theta * x[i]
@@ -65,15 +73,14 @@ def feasibility_pooling_reference(x, width: float, theta: float) -> float:
         for j in range(len(x)):
             if x[j] > x[i]:
                 y += d
-                if y > width:
-                    found = True
-                    break
             else:
                 y += d / 2.0
                 if y > width:
                     found = True
                     break
-                y = 0.0
+                y = d / 2.0
+        if not found and y + d / 2.0 > width:  # opening that ends at the sector edge
+            found = True
         if not found:
             return x[i]
     return max(x)
@@ -101,36 +108,25 @@ class SectorPooler:
     def pool(self, distance: np.ndarray) -> np.ndarray:
         """Feasibility-pooled distance per sector ``(D,)`` [m]."""
         x = distance
-        # A candidate beyond W / theta always has an opening (one free ray gives y >= d > W, and
-        # with no free ray the first blocker gives y = d/2 + d/2 > W), so only nearer ones are
-        # tested. This is exact, not an approximation (tests compare with the reference).
-        hits = np.flatnonzero(x <= self._x_open)
-        if hits.size == 0:
-            return np.maximum.reduceat(x, self.starts)
         pooled = np.maximum.reduceat(x, self.starts)
-        xe = np.append(x, -np.inf)                 # sentinel for padding
-        # Quick accept: rays with no return are free for every candidate < S_r, so a run of K
-        # of them gives y >= K d; candidates with K d > W certainly have an opening.
+        # A candidate with d = theta x > W always has an opening (even k = 0 gives d > W), so
+        # only nearer ones are tested; the test uses the same product as the oracle.
+        hits = np.flatnonzero(self.theta * x <= self.width)
+        if hits.size == 0:
+            return pooled
+        xe = np.append(x, -np.inf)                 # sentinel for padding: never free
+        # Quick accept: rays with no return are free for every candidate < S_r, so a run of K of
+        # them is an opening of width (K + 1) d; candidates with (K + 1) d > W are decided.
         nohit = xe[self.index] >= self.max_range
-        cs = np.cumsum(nohit, axis=1)
-        longest = (cs - np.maximum.accumulate(np.where(nohit, 0, cs), axis=1)).max(axis=1)
+        longest = _longest_run(nohit)
         k = self.kappa[hits]
         xc = x[hits]
-        undecided = self.theta * xc * longest[k] <= self.width
+        undecided = (longest[k] + 1.0) * (self.theta * xc) <= self.width
         if not np.any(undecided):
             return pooled
         k, xc = k[undecided], xc[undecided]
-        rows = xe[self.index[k]]                   # (n_c, n_max)
-        real = ~self.pad[k]
-        free = rows > xc[:, None]
-        blocked = real & ~free
-        d = (self.theta * xc)[:, None]
-        inc = np.where(free, d, 0.5 * d) * real
-        s = np.cumsum(inc, axis=1)
-        base = np.maximum.accumulate(np.where(blocked, s, 0.0), axis=1)
-        base = np.concatenate([np.zeros((len(xc), 1)), base[:, :-1]], axis=1)
-        y = s - base + np.where(base == 0.0, 0.5 * d, 0.0)
-        found = np.any((y > self.width) & real, axis=1)
+        free = xe[self.index[k]] > xc[:, None]     # (n_c, n_max); padding is never free
+        found = (_longest_run(free) + 1.0) * (self.theta * xc) > self.width
         nf = ~found
         if np.any(nf):
             np.minimum.at(pooled, k[nf], xc[nf])
@@ -154,6 +150,12 @@ class SectorPooler:
         out[sel, 0] = -vn * s + ve * c
         out[sel, 1] = -(vn * c + ve * s)
         return out
+
+
+def _longest_run(mask: np.ndarray) -> np.ndarray:
+    """Length of the longest run of True along the last axis, per row."""
+    cs = np.cumsum(mask, axis=-1)
+    return (cs - np.maximum.accumulate(np.where(mask, 0, cs), axis=-1)).max(axis=-1)
 
 
 def feasibility_pooling(distance, n_sectors: int = 9, gamma_c: float = 10.0,

@@ -1,0 +1,437 @@
+r"""Risk-based implementation of the COLREGs (thesis §3.5, Eq. 3.5.1-3.5.14, Table 3.5.1).
+
+The reward has the structure of Eq. 3.5.1 (= Eq. 3.4.1):
+
+.. math::
+    r = \lambda r_{path} + (1-\lambda)(r_{colav,stat} + r_{colav,dyn}) + r_{exists},
+    \qquad r_{colav,dyn} = -\beta_{CRI} \sum_k CRI_k \quad\text{(Eq. 3.5.3)}
+
+The path term (Eq. 3.4.3) and the static term (Eq. 3.4.5) are those of the qualitative design,
+with the Table 3.4.1 constants, as §3.5.1 says ("reusing the corresponding parts").
+
+Weighting λ of Eq. 3.5.1
+    §3.5.1 states that the total reward "has the same structure as before ... only with a
+    risk-based penalty for dynamic obstacles", and Table 3.5.1 defines no λ constants, so λ is
+    the prioritisation factor of the qualitative approach (Eq. 3.4.10-3.4.12, Table 3.4.1): the
+    smallest λ_i over the rays returning a target ship, ``RewardConfig.lam`` (0.5) if none. The
+    per-ray ``(1 - λ_i)`` factor of Eq. 3.4.9 is *not* applied to the CRI (Eq. 3.5.3 has none).
+    ``RiskConfig.lam_source = "fixed"`` uses ``RewardConfig.lam`` always instead.
+
+One CRI per detected target ship
+    A target ship counts as detected when at least one ray returns it (``scan.target``). Its CRI
+    uses the ship's true position and velocity (the AIS assumption of §3.3.1.2) relative to the
+    own ship, not the ray readings:
+
+    * relative position :math:`p = p_{TS} - p_{OS}`, range :math:`R = |p|`, relative velocity
+      :math:`w = v_{TS} - v_{OS}`, :math:`v_R = |w|`;
+    * CPA (Eq. 2.2.12-2.2.13 in vector form, :func:`cpa`): :math:`TCPA = -p\cdot w/|w|^2`,
+      :math:`DCPA = (w \times p)/|w|` (signed as :math:`R\sin(\chi_R-\chi_{OS}-\theta_T-\pi)`);
+    * memberships :func:`u_dcpa` (3.5.4), :func:`tcpa_bounds` (3.5.5), :func:`u_tcpa` (3.5.7),
+      :func:`u_range` (3.5.9-3.5.10, :math:`L_{pp}` = own hull length, 12.55 m, so
+      :math:`R_L` = 100.4 m, :math:`R_U` = 225.9 m), :func:`u_bearing` (3.5.11, θ_T = relative
+      bearing, positive to starboard), :func:`u_velocity` (3.5.12, the ship's over-ground
+      velocity decomposed on the line of sight, v_y towards the own ship positive);
+    * :func:`cri` (3.5.13): :math:`\max(0, \alpha_{CPA}\sqrt{u_{DCPA}u_{TCPA}} +
+      \alpha_\theta u_\theta + \alpha_R u_R + \alpha_V u_V) \in [0, 1]` since Σα = 1 (3.5.14).
+
+Corrections of the printed equations (each also noted at the function)
+    1. Eq. 3.5.10 prints the numerator as :math:`(R_U - R_L)`, which makes u_R ≡ 1 between the
+       bounds; it must be :math:`(R_U - R)`.
+    2. Eq. 3.5.11 squares before clipping, so on port u_θ rises again beyond θ_NU (= 1 at
+       −180°); the ratio is clipped to [0, 1] *before* squaring.
+    3. Eq. 3.5.5: for :math:`|DCPA| > d_L` the printed :math:`t_L = (d_L - DCPA)/v_R` is negative
+       for DCPA > d_L (and, with the signed DCPA, large for DCPA < −d_L). We use :math:`t_L = 0`,
+       the continuous extension of :math:`\sqrt{d_L^2 - DCPA^2}/v_R` (which is 0 at
+       :math:`|DCPA| = d_L`); u_TCPA is then continuous across the TCPA sign change.
+       :math:`t_U` uses :math:`\max(0, d_U^2 - DCPA^2)` (the thesis assumes |DCPA| <= d_U).
+    4. Eq. 3.5.7 is garbled in print. Intended (and implemented): for TCPA >= 0 the Eq. 3.5.6
+       form on TCPA (1 if TCPA <= t_L, 0 if TCPA >= t_U, else ((t_U − TCPA)/(t_U − t_L))²); for
+       TCPA < 0: ((t_NL − |TCPA|)/t_NL)² if |TCPA| < t_NL else 0, with t_NL = d_L / v_R.
+    5. Eq. 3.5.11's text names the bounds "θ_PU, θ_PU, θ_PU, θ_PU" (meant θ_PU, θ_PL, θ_NU,
+       θ_NL), Eq. 3.5.3 puts β_CRI inside the sum (a constant; same value), and Eq. 3.5.8 mixes
+       degrees and radians (unused: the thesis dropped R_D for Eq. 3.5.9).
+    6. No relative motion (v_R = 0): TCPA = 0, DCPA = R and u_TCPA = 1 (the limit of t_L, t_U,
+       t_NL → ∞).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, NamedTuple
+
+import numpy as np
+
+from colav.config import ConfigError
+from colav.rewards.base import RewardConfig, RewardDesign, Transition
+from colav.rewards.qualitative import QualitativeConfig, ScanFeatures, as_config
+
+_TINY = 1e-12
+
+
+@dataclass(frozen=True)
+class RiskConfig:
+    """Constants of the risk-based reward (thesis Table 3.5.1)."""
+
+    beta_cri: float = 10.0
+    """Scaling beta_CRI of the summed CRI in r_colav,dyn (Eq. 3.5.3) [-]. Source: Table 3.5.1."""
+    beta_rl: float = 8.0
+    """Lower distance bound R_L = beta_RL L_pp (Eq. 3.5.9a) [-]. Source: Table 3.5.1, §3.5.1.1
+    (8 L_pp instead of the literature's 12 L_pp "due to smaller scale")."""
+    beta_ru: float = 18.0
+    """Upper distance bound R_U = beta_RU L_pp (Eq. 3.5.9b) [-]. Source: Table 3.5.1."""
+    l_pp: float | None = None
+    """Own-ship length L_pp of Eq. 3.5.9 [m]; None = the own hull length (World.hull_length,
+    VesselConfig.hull_length = 12.55 m). Source: not stated in the thesis; colav choice from the
+    own ship's hull (docs/rewards.md)."""
+    theta_pu: float = 180.0
+    """Positive (starboard) upper bearing limit theta_PU of Eq. 3.5.11 [deg].
+    Source: Table 3.5.1."""
+    theta_pl: float = 45.0
+    """Positive (starboard) lower bearing limit theta_PL of Eq. 3.5.11 [deg].
+    Source: Table 3.5.1."""
+    theta_nu: float = 90.0
+    """Negative (port) upper bearing limit theta_NU of Eq. 3.5.11 [deg]. Source: Table 3.5.1."""
+    theta_nl: float = 22.5
+    """Negative (port) lower bearing limit theta_NL of Eq. 3.5.11 [deg]. Source: Table 3.5.1."""
+    alpha_cpa: float = 0.3
+    """Weight alpha_CPA of sqrt(u_DCPA u_TCPA) in Eq. 3.5.13 [-]. Source: Table 3.5.1."""
+    alpha_theta: float = 0.2
+    """Weight alpha_theta_T of u_theta_T in Eq. 3.5.13 [-]. Source: Table 3.5.1."""
+    alpha_r: float = 0.3
+    """Weight alpha_R of u_R in Eq. 3.5.13 [-]. Source: Table 3.5.1."""
+    alpha_v: float = 0.2
+    """Weight alpha_V of u_V in Eq. 3.5.13 [-]. Source: Table 3.5.1."""
+    d_l: float = 320.0
+    """Minimal safe encounter distance d_L (Eq. 3.5.4-3.5.7) [m]. Source: Table 3.5.1."""
+    d_u: float = 1500.0
+    """Absolute safe encounter distance d_U (Eq. 3.5.4-3.5.5) [m]. Source: Table 3.5.1 (= S_r)."""
+    lam_source: str = "prioritisation"
+    """Weighting lambda of Eq. 3.5.1 [-]: "prioritisation" = min lambda_i of Eq. 3.4.10 over the
+    target-ship rays (RewardConfig.lam if none), "fixed" = RewardConfig.lam. Source: colav reading
+    of §3.5.1 ("same structure as before"); docs/rewards.md."""
+
+    def __post_init__(self):
+        for f in self.__dataclass_fields__:
+            v = getattr(self, f)
+            if f in ("lam_source", "l_pp"):
+                continue
+            if not (isinstance(v, int | float) and math.isfinite(v)):
+                raise ConfigError(f"RiskConfig.{f} must be a finite number, got {v!r}")
+        if self.l_pp is not None and not (math.isfinite(self.l_pp) and self.l_pp > 0):
+            raise ConfigError("RiskConfig.l_pp must be positive or None")
+        if not 0 < self.d_l < self.d_u:
+            raise ConfigError("RiskConfig needs 0 < d_l < d_u")
+        if not 0 < self.beta_rl < self.beta_ru:
+            raise ConfigError("RiskConfig needs 0 < beta_rl < beta_ru")
+        if not (0 <= self.theta_pl < self.theta_pu <= 180 and 0 <= self.theta_nl < self.theta_nu
+                <= 180):
+            raise ConfigError("RiskConfig bearing limits need 0 <= lower < upper <= 180 deg")
+        alphas = (self.alpha_cpa, self.alpha_theta, self.alpha_r, self.alpha_v)
+        if min(alphas) < 0 or abs(sum(alphas) - 1.0) > 1e-9:
+            raise ConfigError(f"RiskConfig weights must be >= 0 and sum to 1 (Eq. 3.5.14), "
+                              f"got {alphas}")
+        if self.lam_source not in ("prioritisation", "fixed"):
+            raise ConfigError("RiskConfig.lam_source must be 'prioritisation' or 'fixed'")
+
+
+DEFAULT = RiskConfig()
+
+
+# -- pure functions (scalars or numpy arrays) ---------------------------------------------------
+def cpa(p_rel, v_rel):
+    """Signed DCPA [m], TCPA [s] and relative speed v_R [m/s] (Eq. 2.2.12-2.2.13, vector form).
+
+    ``p_rel`` = p_TS − p_OS and ``v_rel`` = v_TS − v_OS, shape ``(..., 2)`` (north, east).
+    TCPA = −p·w/|w|², DCPA = (w_n p_e − w_e p_n)/|w|, which equals
+    R sin(χ_R − χ_OS − θ_T − π) with χ_OS + θ_T the absolute bearing of the TS; |DCPA| is the
+    miss distance. TCPA < 0 once the ships have passed. With v_R = 0: TCPA = 0, DCPA = R.
+    """
+    p = np.asarray(p_rel, float)
+    w = np.asarray(v_rel, float)
+    vr2 = w[..., 0] ** 2 + w[..., 1] ** 2
+    vr = np.sqrt(vr2)
+    still = vr <= _TINY
+    tcpa = np.where(still, 0.0, -(p[..., 0] * w[..., 0] + p[..., 1] * w[..., 1])
+                    / np.where(still, 1.0, vr2))
+    dcpa = np.where(still, np.hypot(p[..., 0], p[..., 1]),
+                    (w[..., 0] * p[..., 1] - w[..., 1] * p[..., 0]) / np.where(still, 1.0, vr))
+    return dcpa, tcpa, vr
+
+
+def u_dcpa(dcpa, cfg: RiskConfig = DEFAULT):
+    """DCPA membership (Eq. 3.5.4): 1 if |DCPA| <= d_L, 0 if >= d_U, else
+    ((d_U − |DCPA|)/(d_U − d_L))². ``dcpa`` [m]."""
+    d = np.abs(np.asarray(dcpa, float))
+    q = np.clip((cfg.d_u - d) / (cfg.d_u - cfg.d_l), 0.0, 1.0)
+    return q * q
+
+
+def tcpa_bounds(dcpa, v_r, cfg: RiskConfig = DEFAULT):
+    """Lower and upper TCPA bounds t_L, t_U [s] (Eq. 3.5.5, corrected).
+
+    t_L = sqrt(d_L² − DCPA²)/v_R if |DCPA| <= d_L, **0** otherwise (printed: (d_L − DCPA)/v_R,
+    negative; correction 3 of the module docstring); t_U = sqrt(max(0, d_U² − DCPA²))/v_R.
+    ``v_r`` = 0 gives inf.
+    """
+    d2 = np.asarray(dcpa, float) ** 2
+    v = np.asarray(v_r, float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        inv = np.where(v > _TINY, 1.0 / np.maximum(v, _TINY), np.inf)
+        t_l = np.where(d2 < cfg.d_l ** 2, np.sqrt(np.maximum(cfg.d_l ** 2 - d2, 0.0)) * inv, 0.0)
+        t_u = np.where(d2 < cfg.d_u ** 2, np.sqrt(np.maximum(cfg.d_u ** 2 - d2, 0.0)) * inv, 0.0)
+    return t_l, t_u
+
+
+def u_tcpa(tcpa, dcpa, v_r, cfg: RiskConfig = DEFAULT):
+    """Signed TCPA membership (Eq. 3.5.7, layout restored; correction 4).
+
+    TCPA >= 0: 1 if TCPA <= t_L, 0 if TCPA >= t_U, else ((t_U − TCPA)/(t_U − t_L))².
+    TCPA < 0: ((t_NL − |TCPA|)/t_NL)² if |TCPA| < t_NL else 0, t_NL = d_L/v_R.
+    ``tcpa`` [s], ``dcpa`` [m], ``v_r`` [m/s].
+    """
+    t = np.asarray(tcpa, float)
+    t_l, t_u = tcpa_bounds(dcpa, v_r, cfg)
+    v = np.asarray(v_r, float)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        span = t_u - t_l
+        pos = np.where(t <= t_l, 1.0, np.where(
+            t >= t_u, 0.0, ((t_u - t) / np.where(span > 0, span, 1.0)) ** 2))
+        t_nl = np.where(v > _TINY, cfg.d_l / np.maximum(v, _TINY), np.inf)
+        qn = np.clip(np.where(np.isinf(t_nl), 1.0, (t_nl - np.abs(t)) / t_nl), 0.0, 1.0)
+    return np.where(t >= 0.0, pos, qn * qn)
+
+
+def range_bounds(l_pp: float, cfg: RiskConfig = DEFAULT) -> tuple[float, float]:
+    """R_L = beta_RL L_pp and R_U = beta_RU L_pp [m] (Eq. 3.5.9). ``l_pp`` [m]."""
+    return cfg.beta_rl * l_pp, cfg.beta_ru * l_pp
+
+
+def u_range(r, l_pp: float, cfg: RiskConfig = DEFAULT):
+    """Distance membership (Eq. 3.5.10, corrected numerator (R_U − R); correction 1).
+
+    1 if R <= R_L, 0 if R >= R_U, else ((R_U − R)/(R_U − R_L))². ``r`` [m], ``l_pp`` [m].
+    """
+    r_l, r_u = range_bounds(l_pp, cfg)
+    q = np.clip((r_u - np.asarray(r, float)) / (r_u - r_l), 0.0, 1.0)
+    return q * q
+
+
+def u_bearing(theta_t, cfg: RiskConfig = DEFAULT):
+    """Bearing membership (Eq. 3.5.11, ratio clipped *before* squaring; correction 2).
+
+    θ_T >= 0 (starboard): clip((θ_PU − θ_T)/(θ_PU − θ_PL), 0, 1)²;
+    θ_T < 0 (port): clip((θ_NU − |θ_T|)/(θ_NU − θ_NL), 0, 1)². ``theta_t`` [rad], wrapped to
+    [−π, π).
+    """
+    th = (np.asarray(theta_t, float) + np.pi) % (2.0 * np.pi) - np.pi
+    pu, pl = math.radians(cfg.theta_pu), math.radians(cfg.theta_pl)
+    nu, nl = math.radians(cfg.theta_nu), math.radians(cfg.theta_nl)
+    q = np.where(th >= 0.0, (pu - th) / (pu - pl), (nu - np.abs(th)) / (nu - nl))
+    q = np.clip(q, 0.0, 1.0)
+    return q * q
+
+
+def los_velocity(p_rel, v_ts):
+    """Velocity ``v_ts`` (north, east) decomposed on the line of sight ``p_rel`` = p_TS − p_OS.
+
+    Returns (v_x, v_y) [m/s]: v_y along the line, positive towards the own ship; v_x across it,
+    positive clockwise around the own ship (the convention of Fig. 3.3.2 / sector velocities).
+    """
+    p = np.asarray(p_rel, float)
+    v = np.asarray(v_ts, float)
+    beta = np.arctan2(p[..., 1], p[..., 0])
+    c, s = np.cos(beta), np.sin(beta)
+    v_y = -(v[..., 0] * c + v[..., 1] * s)
+    v_x = -v[..., 0] * s + v[..., 1] * c
+    return v_x, v_y
+
+
+def u_velocity(v_x, v_y):
+    """Approach-velocity membership u_V = v_y / sqrt(v_x² + v_y²) in [−1, 1] (Eq. 3.5.12);
+    0 for a ship at rest. [m/s] in, [-] out."""
+    v_x = np.asarray(v_x, float)
+    v_y = np.asarray(v_y, float)
+    sp = np.hypot(v_x, v_y)
+    return np.where(sp > _TINY, v_y / np.where(sp > _TINY, sp, 1.0), 0.0)
+
+
+def cri(ud, ut, uth, ur, uv, cfg: RiskConfig = DEFAULT):
+    """Collision risk index (Eq. 3.5.13):
+    max(0, α_CPA sqrt(u_DCPA u_TCPA) + α_θ u_θ + α_R u_R + α_V u_V), in [0, 1]."""
+    val = (cfg.alpha_cpa * np.sqrt(np.asarray(ud) * np.asarray(ut)) + cfg.alpha_theta
+           * np.asarray(uth) + cfg.alpha_r * np.asarray(ur) + cfg.alpha_v * np.asarray(uv))
+    return np.maximum(0.0, val)
+
+
+class RiskComponents(NamedTuple):
+    """Per-ship intermediate quantities of the CRI (arrays of shape ``(n,)``)."""
+
+    range: np.ndarray
+    """R [m]."""
+    bearing: np.ndarray
+    """θ_T, relative bearing, positive to starboard [rad]."""
+    dcpa: np.ndarray
+    """Signed DCPA [m]."""
+    tcpa: np.ndarray
+    """TCPA [s]."""
+    v_r: np.ndarray
+    """Relative speed [m/s]."""
+    u_dcpa: np.ndarray
+    u_tcpa: np.ndarray
+    u_bearing: np.ndarray
+    u_range: np.ndarray
+    u_velocity: np.ndarray
+    cri: np.ndarray
+
+
+def own_velocity(psi: float, u: float, v: float) -> np.ndarray:
+    """Own-ship over-ground velocity (north, east) [m/s] from heading and body surge/sway."""
+    c, s = math.cos(psi), math.sin(psi)
+    return np.array([u * c - v * s, u * s + v * c])
+
+
+def ship_risk(own_xy, own_vel, own_psi: float, ts_xy, ts_vel, l_pp: float,
+              cfg: RiskConfig = DEFAULT) -> RiskComponents:
+    """CRI and all memberships for target ships at ``ts_xy`` ``(n, 2)`` with velocity ``ts_vel``
+    ``(n, 2)`` seen from an own ship at ``own_xy`` with velocity ``own_vel`` and heading
+    ``own_psi`` [rad]. Positions [m], velocities (north, east) [m/s], ``l_pp`` [m]."""
+    p = np.asarray(ts_xy, float).reshape(-1, 2) - np.asarray(own_xy, float)
+    v_ts = np.asarray(ts_vel, float).reshape(-1, 2)
+    w = v_ts - np.asarray(own_vel, float)
+    r = np.hypot(p[:, 0], p[:, 1])
+    theta = (np.arctan2(p[:, 1], p[:, 0]) - own_psi + np.pi) % (2.0 * np.pi) - np.pi
+    dcpa, tcpa, vr = cpa(p, w)
+    ud = u_dcpa(dcpa, cfg)
+    ut = u_tcpa(tcpa, dcpa, vr, cfg)
+    uth = u_bearing(theta, cfg)
+    ur = u_range(r, l_pp, cfg)
+    uv = u_velocity(*los_velocity(p, v_ts))
+    return RiskComponents(r, theta, dcpa, tcpa, vr, ud, ut, uth, ur, uv,
+                          cri(ud, ut, uth, ur, uv, cfg))
+
+
+def _clip01(q: float) -> float:
+    return 0.0 if q < 0.0 else (1.0 if q > 1.0 else q)
+
+
+class _ScalarCRI:
+    """Scalar (``math``) evaluation of :func:`ship_risk`'s CRI for one ship: the env's hot path.
+
+    A handful of ships is detected per step; per-ship ``math`` is several times faster than
+    numpy on arrays of length 1-5. The tests check it against the vectorised functions.
+    """
+
+    def __init__(self, cfg: RiskConfig):
+        self.cfg = cfg
+        self.d_l, self.d_u = cfg.d_l, cfg.d_u
+        self.pu, self.pl = math.radians(cfg.theta_pu), math.radians(cfg.theta_pl)
+        self.nu, self.nl = math.radians(cfg.theta_nu), math.radians(cfg.theta_nl)
+
+    def __call__(self, px: float, py: float, vn: float, ve: float, on: float, oe: float,
+                 psi: float, r_l: float, r_u: float) -> float:
+        cfg = self.cfg
+        d_l, d_u = self.d_l, self.d_u
+        wn, we = vn - on, ve - oe
+        r = math.hypot(px, py)
+        vr2 = wn * wn + we * we
+        # CPA (Eq. 2.2.12-2.2.13) and u_TCPA (Eq. 3.5.5/3.5.7, corrected)
+        if vr2 <= _TINY * _TINY:
+            dcpa, ut = r, 1.0
+        else:
+            vr = math.sqrt(vr2)
+            tcpa = -(px * wn + py * we) / vr2
+            dcpa = abs(wn * py - we * px) / vr
+            if tcpa >= 0.0:
+                d2 = dcpa * dcpa
+                t_l = math.sqrt(d_l * d_l - d2) / vr if dcpa < d_l else 0.0
+                t_u = math.sqrt(d_u * d_u - d2) / vr if dcpa < d_u else 0.0
+                if tcpa <= t_l:
+                    ut = 1.0
+                elif tcpa >= t_u:
+                    ut = 0.0
+                else:
+                    q = (t_u - tcpa) / (t_u - t_l)
+                    ut = q * q
+            else:
+                q = _clip01(1.0 + tcpa * vr / d_l)          # (t_NL - |TCPA|) / t_NL
+                ut = q * q
+        q = _clip01((d_u - dcpa) / (d_u - d_l))              # Eq. 3.5.4
+        ud = q * q
+        th = (math.atan2(py, px) - psi + math.pi) % (2.0 * math.pi) - math.pi
+        if th >= 0.0:                                        # Eq. 3.5.11 (clip, then square)
+            q = _clip01((self.pu - th) / (self.pu - self.pl))
+        else:
+            q = _clip01((self.nu + th) / (self.nu - self.nl))
+        uth = q * q
+        q = _clip01((r_u - r) / (r_u - r_l))                 # Eq. 3.5.10 (R_U - R)
+        ur = q * q
+        sp = math.hypot(vn, ve)                              # Eq. 3.5.12
+        uv = -(vn * px + ve * py) / (r * sp) if sp > _TINY and r > _TINY else 0.0
+        val = (cfg.alpha_cpa * math.sqrt(ud * ut) + cfg.alpha_theta * uth + cfg.alpha_r * ur
+               + cfg.alpha_v * uv)                          # Eq. 3.5.13
+        return val if val > 0.0 else 0.0
+
+
+# -- the design ---------------------------------------------------------------------------------
+class RiskReward(RewardDesign):
+    """Thesis §3.5 risk-based (CRI) COLREG reward (see the module docstring).
+
+    Args:
+        config: shared :class:`~colav.rewards.base.RewardConfig`.
+        qualitative: :class:`~colav.rewards.qualitative.QualitativeConfig` (or mapping) for the
+            reused static term and the prioritisation factor λ (Table 3.4.1).
+        risk: :class:`RiskConfig` or a mapping of its fields (Table 3.5.1).
+    """
+
+    name = "risk"
+    options = ("config", "qualitative", "risk")
+
+    def __init__(self, config: RewardConfig | None = None, *, qualitative=None, risk=None,
+                 **kwargs: Any):
+        if kwargs:
+            raise ConfigError(f"unknown reward options {sorted(kwargs)} for {self.name!r}; "
+                              f"valid keys: {', '.join(self.options)}")
+        super().__init__(config)
+        self.qualitative = as_config(QualitativeConfig, qualitative, "qualitative")
+        self.risk = as_config(RiskConfig, risk, "risk")
+        self._features = ScanFeatures(self.qualitative)
+        self._cri = _ScalarCRI(self.risk)
+
+    def ship_risk(self, tr: Transition) -> tuple[np.ndarray, RiskComponents] | None:
+        """(indices of the detected target ships, their :class:`RiskComponents`), or None."""
+        scan = tr.scan
+        if not scan.moving.any():
+            return None
+        ids = np.unique(scan.target[scan.moving])
+        s = tr.state
+        ships = tr.world.ships
+        l_pp = self.risk.l_pp if self.risk.l_pp is not None else float(tr.world.hull_length)
+        comp = ship_risk((s.x, s.y), own_velocity(s.psi, s.u, s.v), s.psi, ships.position[ids],
+                         ships.velocity[ids], l_pp, self.risk)
+        return ids, comp
+
+    def colav_terms(self, tr: Transition) -> tuple[float, float, float]:
+        f = self._features
+        tab = f.tables(tr.ray_angles)
+        r_stat = f.static(tab, tr.scan)
+        scan = tr.scan
+        if not scan.moving.any():
+            return r_stat, 0.0, self.config.lam
+        s = tr.state
+        ships = tr.world.ships
+        l_pp = self.risk.l_pp if self.risk.l_pp is not None else float(tr.world.hull_length)
+        r_l, r_u = range_bounds(l_pp, self.risk)
+        c, sn = math.cos(s.psi), math.sin(s.psi)
+        on, oe = s.u * c - s.v * sn, s.u * sn + s.v * c
+        pos, vel = ships.position, ships.velocity
+        total = 0.0
+        for k in sorted(set(scan.target[scan.moving].tolist())):  # one CRI per detected ship
+            total += self._cri(pos[k, 0] - s.x, pos[k, 1] - s.y, vel[k, 0], vel[k, 1], on, oe,
+                               s.psi, r_l, r_u)
+        r_dyn = -self.risk.beta_cri * total                  # Eq. 3.5.3
+        if self.risk.lam_source == "fixed":
+            lam = self.config.lam
+        else:
+            lam = float(f.target_rays(tab, tr.scan, tr.state.psi)[4].min())
+        return r_stat, r_dyn, lam
