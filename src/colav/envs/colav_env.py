@@ -45,7 +45,7 @@ Episode End
     * truncated: the ``TimeLimit`` step limit set at registration.
 
 Arguments
-    ``gym.make(id, reward="path", config=None, render_mode=None, **overrides)`` where
+    ``gym.make(id, reward="qualitative", config=None, render_mode=None, **overrides)`` where
     ``overrides`` are :class:`EnvConfig` fields (nested dicts allowed), e.g.
     ``sensor={"n_rays": 90}``. Unknown keys raise an error listing the valid keys.
 
@@ -108,7 +108,7 @@ class EnvConfig:
 class ColavEnv(gym.Env):
     metadata = {"render_modes": [], "render_fps": 10}
 
-    def __init__(self, scenario: str | Any = "moving_obstacles", reward: str | Any = "path",
+    def __init__(self, scenario: str | Any = "moving_obstacles", reward: str | Any = "qualitative",
                  config: EnvConfig | dict | None = None, render_mode: str | None = None,
                  reward_options: dict | None = None, **overrides: Any):
         if isinstance(config, dict):
