@@ -1,0 +1,91 @@
+"""Run a policy in an env and record the episode as an :class:`EpisodeRecord`."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+import colav
+from colav.evaluation.records import EpisodeRecord
+
+
+def _policy_fn(policy) -> Callable:
+    if hasattr(policy, "act"):
+        return policy.act
+    if callable(policy):
+        return policy
+    raise TypeError("policy must be callable or have an act(obs) method")
+
+
+def record_episode(env, policy, seed: int, max_steps: int | None = None,
+                   policy_name: str | None = None) -> EpisodeRecord:
+    """Run one episode of ``policy`` (``act(obs) -> action``) in ``env`` from ``reset(seed)``.
+
+    ``env`` is a Gymnasium env wrapping a :class:`colav.envs.colav_env.ColavEnv`. The episode
+    ends when the env terminates or truncates, or after ``max_steps``.
+    """
+    act = _policy_fn(policy)
+    base = env.unwrapped
+    obs, info = env.reset(seed=seed)
+    world = base.world
+    n = len(world.ships)
+    own, t, cte, prog = [tuple(world.own)], [world.time], [info["cross_track_error"]], \
+        [info["progress"]]
+    ship_pos, ship_vel, ship_head = [world.ships.position.copy()], \
+        [world.ships.velocity.copy()], [world.ships.heading.copy()]
+    actions, rewards, terms = [], [], {}
+    term = trunc = False
+    steps = 0
+    while not (term or trunc):
+        a = np.asarray(act(obs), dtype=np.float64)
+        obs, r, term, trunc, info = env.step(a)
+        steps += 1
+        actions.append(a)
+        rewards.append(float(r))
+        for k, v in info["reward_terms"].items():
+            terms.setdefault(k, []).append(float(v))
+        own.append(tuple(world.own))
+        t.append(world.time)
+        cte.append(info["cross_track_error"])
+        prog.append(info["progress"])
+        ship_pos.append(world.ships.position.copy())
+        ship_vel.append(world.ships.velocity.copy())
+        ship_head.append(world.ships.heading.copy())
+        if max_steps is not None and steps >= max_steps:
+            trunc = True
+    path = world.path
+    s = np.linspace(0.0, path.length, max(2, int(path.length / 10.0) + 1))
+    c = world.circles
+    meta = {
+        "env_id": env.spec.id if env.spec is not None else None,
+        "seed": int(seed),
+        "scenario": getattr(base.scenario, "name", type(base.scenario).__name__),
+        "map": getattr(base.scenario, "map_name", None),
+        "synthetic_traffic": bool(getattr(base.scenario, "synthetic_traffic", False)),
+        "policy": policy_name or type(policy).__name__,
+        "colav_version": colav.__version__,
+        "reward": base.reward_fn.name,
+        "own_length": world.hull_length,
+        "own_beam": world.hull_beam,
+        "outcome": {
+            "collision": bool(info["collision"]),
+            "reached_goal": bool(info["reached_goal"]),
+            "truncated": bool(trunc and not term),
+            "steps": steps,
+            "progress": float(info["progress"]),
+            "mean_abs_cte": float(np.mean(np.abs(cte))),
+            "return": float(np.sum(rewards)),
+        },
+    }
+    return EpisodeRecord(
+        t=np.array(t), own=np.array(own), actions=np.array(actions).reshape(-1, 2),
+        rewards=np.array(rewards), cte=np.array(cte, float), progress=np.array(prog, float),
+        ship_pos=np.array(ship_pos).reshape(-1, n, 2) if n else np.zeros((len(t), 0, 2)),
+        ship_vel=np.array(ship_vel).reshape(-1, n, 2) if n else np.zeros((len(t), 0, 2)),
+        ship_heading=np.array(ship_head).reshape(-1, n) if n else np.zeros((len(t), 0)),
+        ship_length=world.ships.lengths.copy(), ship_beam=world.ships.beams.copy(),
+        path=path.positions(s), circles=np.column_stack([c.centers, c.radii]) if len(c)
+        else np.zeros((0, 3)),
+        reward_terms={k: np.array(v) for k, v in terms.items()}, meta=meta,
+    )
