@@ -45,7 +45,8 @@ Episode End
     * truncated: the ``TimeLimit`` step limit set at registration.
 
 Arguments
-    ``gym.make(id, reward="qualitative", config=None, render_mode=None, **overrides)`` where
+    ``gym.make(id, reward="qualitative", config=None, render_mode=None, reward_options=None,
+    scenario_options=None, **overrides)`` where
     ``overrides`` are :class:`EnvConfig` fields (nested dicts allowed), e.g.
     ``sensor={"n_rays": 90}``. Unknown keys raise an error listing the valid keys.
 
@@ -55,6 +56,7 @@ Version History
 
 from __future__ import annotations
 
+import importlib
 import math
 from dataclasses import dataclass, field
 from typing import Any
@@ -105,21 +107,33 @@ class EnvConfig:
     nominal time of an 8 km path at 10 m/s."""
 
 
+def _resolve_scenario(scenario, cfg: EnvConfig, options: dict):
+    """A scenario object from a registered name, an import path ``"pkg.mod:Class"`` or an object."""
+    if not isinstance(scenario, str):
+        return scenario
+    if ":" in scenario:
+        module, _, attr = scenario.partition(":")
+        cls = getattr(importlib.import_module(module), attr)
+    elif scenario in SCENARIOS:
+        cls = SCENARIOS[scenario]
+    else:
+        raise ValueError(f"unknown scenario {scenario!r}; valid: {sorted(SCENARIOS)} or "
+                         f"'package.module:Class'")
+    return cls(cfg, **options)
+
+
 class ColavEnv(gym.Env):
     metadata = {"render_modes": [], "render_fps": 10}
 
     def __init__(self, scenario: str | Any = "moving_obstacles", reward: str | Any = "qualitative",
                  config: EnvConfig | dict | None = None, render_mode: str | None = None,
-                 reward_options: dict | None = None, **overrides: Any):
+                 reward_options: dict | None = None, scenario_options: dict | None = None,
+                 **overrides: Any):
         if isinstance(config, dict):
             config = override(EnvConfig(), config)
         cfg = override(config or EnvConfig(), overrides)
         self.config = cfg
-        if isinstance(scenario, str):
-            if scenario not in SCENARIOS:
-                raise ValueError(f"unknown scenario {scenario!r}; valid: {sorted(SCENARIOS)}")
-            scenario = SCENARIOS[scenario](cfg.traffic)
-        self.scenario = scenario
+        self.scenario = _resolve_scenario(scenario, cfg, scenario_options or {})
         self.reward_fn = make_reward(reward, config=cfg.reward, **(reward_options or {}))
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode {render_mode!r} not supported")

@@ -1,4 +1,10 @@
-"""Scenario builders: ``build(rng, env_config) -> World``. All randomness comes from ``rng``."""
+"""Scenario builders: ``build(rng, env_config) -> World``. All randomness comes from ``rng``.
+
+Protocol: a scenario class is constructed as ``Scenario(env_config, **options)`` (``options``
+come from the env's ``scenario_options`` argument) and has a ``name`` and a ``build`` method.
+Optional attributes read by the evaluation tools: ``map_name`` (shipped coast region or None)
+and ``synthetic_traffic`` (True when the traffic is modelled, not real AIS).
+"""
 
 from __future__ import annotations
 
@@ -62,8 +68,9 @@ class MovingObstaclesScenario:
 
     name = "moving_obstacles"
 
-    def __init__(self, traffic: TrafficConfig | None = None):
-        self.traffic = traffic or TrafficConfig()
+    def __init__(self, env_config=None, traffic: TrafficConfig | None = None):
+        self.traffic = traffic or (env_config.traffic if env_config is not None
+                                   else TrafficConfig())
 
     def build(self, rng: np.random.Generator, cfg) -> World:
         tc = self.traffic
