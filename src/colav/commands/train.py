@@ -1,0 +1,62 @@
+"""``colav train``: train a PPO agent (thesis hyperparameters by default), or resume a run."""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+
+def _run(args) -> int:
+    from colav.training import TrainConfig, resume, train
+
+    if args.resume:
+        run = resume(args.resume)
+    else:
+        if not args.out:
+            raise SystemExit("colav train: --out RUN_DIR is required (or --resume RUN_DIR)")
+        env_kwargs = json.loads(args.env_kwargs) if args.env_kwargs else {}
+        cfg = TrainConfig(env_id=args.env, reward=args.reward, hyperparams=args.hyperparams,
+                          seed=args.seed, total_timesteps=args.steps, n_envs=args.n_envs,
+                          vec_env=args.vec_env, checkpoint_freq=args.checkpoint_freq,
+                          stop_rule=args.stop_rule, progress_bar=not args.no_progress,
+                          env_kwargs=env_kwargs)
+        run = train(cfg, args.out)
+    print(f"run directory: {run}")
+    print(f"model: {run / 'final_model.zip'}; figures: colav plot training {run}")
+    return 0
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "train", help="train a PPO agent (SB3) in a colav env; needs the train extra",
+        description="Train a PPO agent with Stable-Baselines3. Defaults reproduce thesis "
+                    "Table 3.3.1 (8 parallel envs, 1024 steps each per update, 32 minibatches, "
+                    "lr 2e-4, gamma 0.999, GAE 0.95, 2x64 tanh MLPs). The run directory holds "
+                    "config.json, monitor CSVs, TensorBoard logs, checkpoints and the final "
+                    "model. Example: colav train --reward qualitative --out runs/q1 --seed 1",
+        formatter_class=argparse.ArgumentDefaultsHelpFormatter)
+    p.add_argument("--reward", default="qualitative", choices=["qualitative", "risk", "path"],
+                   help="reward design")
+    p.add_argument("--out", help="new run directory")
+    p.add_argument("--resume", metavar="RUN_DIR",
+                   help="continue RUN_DIR from its last checkpoint (same optimizer state and "
+                        "step counter)")
+    p.add_argument("--seed", type=int, default=0, help="seed (env rank r gets seed + r)")
+    p.add_argument("--env", default="colav/MovingObstacles-v0", help="registered env id")
+    p.add_argument("--hyperparams", default="thesis",
+                   help="named set (thesis, fast) or path to an rl-zoo3 style YAML")
+    p.add_argument("--steps", type=int, default=None,
+                   help="total env steps (default: n_timesteps of the hyperparameter set)")
+    p.add_argument("--n-envs", type=int, default=None, help="parallel envs (default: set's)")
+    p.add_argument("--vec-env", default="auto", choices=["auto", "grouped", "subproc", "dummy"],
+                   help="vectorisation: grouped = one worker process per core running several "
+                        "envs; subproc = SB3 SubprocVecEnv; dummy = in-process")
+    p.add_argument("--checkpoint-freq", type=int, default=50_000,
+                   help="checkpoint every N env steps")
+    p.add_argument("--stop-rule", action="store_true",
+                   help="stop when no collision in the last 500 episodes and the reward has "
+                        "plateaued (thesis §4.2.1)")
+    p.add_argument("--env-kwargs", default=None,
+                   help='JSON env overrides, e.g. \'{"traffic": {"n_moving": 5}}\'')
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(func=_run)

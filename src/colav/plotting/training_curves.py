@@ -1,0 +1,97 @@
+"""Training-statistics figures from a run's monitor CSVs (thesis Fig. 4.2.1-4.2.3, 4.3.1-4.3.3).
+
+* ``collisions.png`` — a vertical mark per episode that ended in a collision, and the
+  cumulative collision ratio (collisions / episodes);
+* ``progress.png`` — path progress per episode with a smoothed curve;
+* ``reward.png`` — episode reward with a smoothed curve.
+
+Episodes of all env ranks and run segments are merged in wall-clock order. matplotlib is
+imported lazily (render extra).
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+
+import numpy as np
+
+
+def load_episodes(run_dir) -> dict[str, np.ndarray]:
+    """All monitor rows of a run, merged in time order, as column arrays."""
+    files = sorted((Path(run_dir) / "monitor").glob("*.monitor.csv"))
+    if not files:
+        raise FileNotFoundError(f"{run_dir}: no monitor CSV files in {Path(run_dir) / 'monitor'}")
+    rows = []
+    for f in files:
+        with open(f, encoding="utf-8") as fh:
+            header = json.loads(fh.readline().lstrip("#"))
+            for lineno, row in enumerate(csv.DictReader(fh), start=3):
+                try:
+                    rec = {k: float(v) for k, v in row.items() if v not in ("", None)}
+                except ValueError as exc:
+                    raise ValueError(f"{f}:{lineno}: malformed monitor row: {exc}") from exc
+                rec["abs_t"] = header["t_start"] + rec["t"]
+                rows.append(rec)
+    rows.sort(key=lambda r: r["abs_t"])
+    keys = sorted(set().union(*rows)) if rows else ["r", "l", "t"]
+    return {k: np.array([r.get(k, np.nan) for r in rows]) for k in keys}
+
+
+def _smooth(y: np.ndarray, window: int) -> np.ndarray:
+    if len(y) == 0:
+        return y
+    w = max(1, min(window, len(y)))
+    c = np.cumsum(np.insert(y, 0, 0.0))
+    out = np.empty(len(y))
+    for i in range(len(y)):  # trailing mean; runs once per figure, not in the step loop
+        lo = max(0, i - w + 1)
+        out[i] = (c[i + 1] - c[lo]) / (i + 1 - lo)
+    return out
+
+
+def write_training_figures(run_dir, out_dir=None, window: int = 100) -> list[Path]:
+    """Write the three figures for ``run_dir``; returns their paths."""
+    from matplotlib.figure import Figure
+
+    ep = load_episodes(run_dir)
+    out = Path(out_dir) if out_dir else Path(run_dir) / "figures"
+    out.mkdir(parents=True, exist_ok=True)
+    n = len(ep["r"])
+    idx = np.arange(1, n + 1)
+    title = Path(run_dir).name
+    paths = []
+
+    fig = Figure(figsize=(8, 3.6), dpi=120)
+    ax = fig.add_subplot()
+    coll = ep.get("collision", np.zeros(n))
+    coll = np.nan_to_num(coll)
+    for x in idx[coll > 0.5]:
+        ax.axvline(x, color="tab:red", alpha=0.25, lw=0.8)
+    ax.plot([], [], color="tab:red", alpha=0.5, lw=0.8, label="collision (one mark per episode)")
+    ax.plot(idx, np.cumsum(coll) / idx, color="black", lw=1.6, label="cumulative collision ratio")
+    ax.set(xlabel="episode", ylabel="collision ratio [-]", ylim=(0, 1.02),
+           title=f"Collisions during training ({title})")
+    ax.legend(loc="upper right", fontsize=8)
+    ax.grid(alpha=0.3)
+    paths.append(out / "collisions.png")
+    fig.tight_layout()
+    fig.savefig(paths[-1])
+
+    for key, label, fname, ylab in (("progress", "progress", "progress.png", "progress [-]"),
+                                    ("r", "episode reward", "reward.png", "reward [-]")):
+        fig = Figure(figsize=(8, 3.6), dpi=120)
+        ax = fig.add_subplot()
+        y = np.nan_to_num(ep.get(key, np.zeros(n)))
+        ax.plot(idx, y, color="tab:blue", alpha=0.25, lw=0.8, label=f"{label} per episode")
+        ax.plot(idx, _smooth(y, window), color="tab:blue", lw=1.8,
+                label=f"trailing mean of {window} episodes")
+        ax.set(xlabel="episode", ylabel=ylab, title=f"{label.capitalize()} during training "
+                                                    f"({title})")
+        ax.legend(loc="lower right", fontsize=8)
+        ax.grid(alpha=0.3)
+        paths.append(out / fname)
+        fig.tight_layout()
+        fig.savefig(paths[-1])
+    return paths

@@ -1,0 +1,110 @@
+"""Training configuration and named hyperparameter sets (rl-zoo3 YAML, keyed by env id)."""
+
+from __future__ import annotations
+
+import ast
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from colav.config import ConfigError
+
+HYPERPARAM_DIR = Path(__file__).with_name("hyperparams")
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    """One training run. Written to ``config.json`` in the run directory."""
+
+    env_id: str = "colav/MovingObstacles-v0"
+    """Registered env id [-]. Source: issue 3."""
+    reward: str = "qualitative"
+    """Reward design name ("qualitative", "risk", "path") [-]. Source: thesis §3.4/§3.5."""
+    hyperparams: str = "thesis"
+    """Named hyperparameter set (a YAML in colav/training/hyperparams) or a YAML path [-].
+    Source: thesis Table 3.3.1 ("thesis"); "fast" is tuned for throughput."""
+    seed: int = 0
+    """Seed of the run; env rank r is seeded seed + r [-]. Source: SB3 convention."""
+    total_timesteps: int | None = None
+    """Env steps to train; None takes n_timesteps from the hyperparameter set [steps].
+    Source: hyperparameter YAML."""
+    n_envs: int | None = None
+    """Parallel envs; None takes n_envs from the hyperparameter set [-]. Source: thesis N_A = 8."""
+    vec_env: str = "auto"
+    """"grouped" (envs spread over one worker process per core), "subproc" (SB3, one process
+    per env), "dummy" (in-process) or "auto" (grouped when more than one core) [-]. Source:
+    issue 3 asks for subprocess envs; "grouped" is the same with fewer processes
+    (benchmarks/train_throughput.py)."""
+    checkpoint_freq: int = 50_000
+    """Save a checkpoint every this many env steps (all envs together) [steps]. Source: colav
+    choice: a SIGKILL loses at most this much training."""
+    stop_rule: bool = False
+    """Stop early by the thesis rule: no collision in the last ``stop_window`` episodes and the
+    episode reward has plateaued [-]. Source: thesis §4.2.1 (stopped after ~4000 episodes)."""
+    stop_window: int = 500
+    """Episode window of the stopping rule [episodes]. Source: thesis §4.2.1 (500)."""
+    plateau_tol: float = 0.05
+    """Plateau test: |mean(last window) - mean(previous window)| <= tol (|mean(previous)| + 1)
+    [-]. Source: colav choice (the thesis judged the plateau by eye)."""
+    torch_threads: int = 1
+    """torch CPU threads in the learner process [-]. Source: colav choice: the env workers
+    need the other cores, and one thread keeps results bit-reproducible."""
+    progress_bar: bool = True
+    """Show a tqdm progress bar [-]. Source: colav choice."""
+    env_kwargs: dict = field(default_factory=dict)
+    """Extra gym.make keyword overrides for the env (EnvConfig fields) [-]. Source: colav."""
+
+
+def _policy_kwargs(text: str) -> dict:
+    """Safely evaluate an rl-zoo3 ``policy_kwargs`` string like
+    ``"dict(net_arch=dict(pi=[64, 64], vf=[64, 64]), activation_fn=nn.Tanh)"``."""
+    import torch.nn as nn
+
+    def ev(node):
+        if isinstance(node, ast.Expression):
+            return ev(node.body)
+        if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) \
+                and node.func.id == "dict" and not node.args:
+            return {kw.arg: ev(kw.value) for kw in node.keywords}
+        if isinstance(node, ast.Dict):
+            return {ev(k): ev(v) for k, v in zip(node.keys, node.values)}
+        if isinstance(node, ast.List | ast.Tuple):
+            return [ev(e) for e in node.elts]
+        if isinstance(node, ast.Constant):
+            return node.value
+        if isinstance(node, ast.Attribute) and isinstance(node.value, ast.Name) \
+                and node.value.id == "nn" and hasattr(nn, node.attr):
+            return getattr(nn, node.attr)
+        raise ConfigError(f"unsupported expression in policy_kwargs: {ast.dump(node)}")
+
+    return ev(ast.parse(text, mode="eval"))
+
+
+def load_hyperparams(name_or_path: str, env_id: str) -> dict[str, Any]:
+    """Hyperparameters for ``env_id`` from a named set or a YAML file (rl-zoo3 layout).
+
+    Returns a plain dict (``policy_kwargs`` still a string, as in the YAML) so it can be written
+    to the run's config.json.
+    """
+    path = Path(name_or_path)
+    if not path.suffix:
+        path = HYPERPARAM_DIR / f"{name_or_path}.yml"
+    if not path.exists():
+        names = sorted(p.stem for p in HYPERPARAM_DIR.glob("*.yml"))
+        raise ConfigError(f"hyperparameter set {name_or_path!r} not found; named sets: "
+                          f"{', '.join(names)} (or give a path to a YAML file)")
+    with open(path, encoding="utf-8") as fh:
+        data = yaml.safe_load(fh) or {}
+    if env_id not in data:
+        raise ConfigError(f"{path}: no entry for env {env_id!r}; entries: {', '.join(data)}")
+    hp = dict(data[env_id])
+    allowed = {"n_envs", "n_timesteps", "policy", "n_steps", "batch_size", "n_epochs", "gamma",
+               "gae_lambda", "learning_rate", "ent_coef", "vf_coef", "clip_range",
+               "max_grad_norm", "policy_kwargs", "normalize"}
+    unknown = set(hp) - allowed
+    if unknown:
+        raise ConfigError(f"{path}: unknown hyperparameters {sorted(unknown)}; valid: "
+                          f"{', '.join(sorted(allowed))}")
+    return hp

@@ -1,0 +1,205 @@
+"""Training pipeline: smoke runs, determinism, resume after SIGKILL, vec env equivalence."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("stable_baselines3")
+pytest.importorskip("torch")
+
+from stable_baselines3 import PPO  # noqa: E402
+from stable_baselines3.common.vec_env import DummyVecEnv  # noqa: E402
+
+from colav.config import ConfigError  # noqa: E402
+from colav.training import TrainConfig, load_hyperparams, resume, train  # noqa: E402
+from colav.training.callbacks import latest_checkpoint  # noqa: E402
+
+TINY_YAML = """
+colav/MovingObstacles-v0:
+  n_envs: 2
+  n_timesteps: 512
+  policy: MlpPolicy
+  n_steps: 64
+  batch_size: 32
+  n_epochs: 2
+  gamma: 0.999
+  gae_lambda: 0.95
+  learning_rate: !!float 2e-4
+  ent_coef: 0.01
+  vf_coef: 0.5
+  clip_range: 0.2
+  max_grad_norm: 0.5
+  policy_kwargs: "dict(net_arch=dict(pi=[64, 64], vf=[64, 64]), activation_fn=nn.Tanh)"
+"""
+# Short episodes so that the tiny budget finishes several of them.
+SHORT = {"traffic": {"path_length": 600.0, "n_static": 2, "n_moving": 3,
+                     "start_heading_spread": 0.0, "start_offset": 10.0}}
+
+
+@pytest.fixture()
+def tiny(tmp_path) -> Path:
+    p = tmp_path / "tiny.yml"
+    p.write_text(TINY_YAML)
+    return p
+
+
+def cfg_for(tiny, **kw) -> TrainConfig:
+    base = dict(hyperparams=str(tiny), vec_env="dummy", progress_bar=False,
+                checkpoint_freq=256, env_kwargs=SHORT)
+    base.update(kw)
+    return TrainConfig(**base)
+
+
+def test_thesis_hyperparameters_match_table_3_3_1():
+    hp = load_hyperparams("thesis", "colav/MovingObstacles-v0")
+    assert hp["gamma"] == 0.999 and hp["n_steps"] == 1024 and hp["n_envs"] == 8
+    assert hp["n_envs"] * hp["n_steps"] // hp["batch_size"] == 32  # 32 minibatches
+    assert hp["learning_rate"] == 2e-4 and hp["gae_lambda"] == 0.95
+    assert hp["vf_coef"] == 0.5 and hp["ent_coef"] == 0.01 and hp["clip_range"] == 0.2
+    assert "pi=[64, 64], vf=[64, 64]" in hp["policy_kwargs"] and "Tanh" in hp["policy_kwargs"]
+    fast = load_hyperparams("fast", "colav/MovingObstacles-v0")
+    assert fast["n_envs"] * fast["n_steps"] == hp["n_envs"] * hp["n_steps"]
+    with pytest.raises(ConfigError, match="thesis"):
+        load_hyperparams("thesys", "colav/MovingObstacles-v0")
+
+
+@pytest.mark.parametrize("reward", ["qualitative", "risk"])
+def test_smoke_run_writes_every_artefact(tiny, tmp_path, reward):
+    run = train(cfg_for(tiny, reward=reward, seed=1), tmp_path / f"run_{reward}")
+    full = json.loads((run / "config.json").read_text())
+    assert full["train"]["reward"] == reward and full["train"]["seed"] == 1
+    assert full["hyperparams"]["n_steps"] == 64
+    assert full["env_config"]["sensor"]["n_rays"] == 180
+    assert full["env_config"]["traffic"]["path_length"] == 600.0
+    assert full["versions"]["colav"] and full["git_commit"]
+    mons = sorted((run / "monitor").glob("*.monitor.csv"))
+    assert len(mons) == 2
+    lines = [ln for m in mons for ln in m.read_text().splitlines()[2:]]
+    assert lines, "no episode finished"
+    header = mons[0].read_text().splitlines()[1].split(",")
+    for col in ("r", "l", "collision", "reached_goal", "progress", "mean_abs_cte",
+                "min_obstacle_distance", "r_path", "r_static", "r_dynamic"):
+        assert col in header
+    assert any((run / "tb").rglob("events.out.tfevents*"))
+    assert latest_checkpoint(run).name == "ckpt_512.zip"
+    model = PPO.load(run / "final_model.zip")
+    assert model.num_timesteps == 512
+    timing = json.loads((run / "timing.json").read_text())["segments"][0]
+    assert timing["env_s"] > 0 and timing["learn_s"] > 0
+    assert "collision_rate" in (run / "train.log").read_text()
+    with pytest.raises(FileExistsError):
+        train(cfg_for(tiny, reward=reward), run)
+
+
+def _params(path):
+    model = PPO.load(path)
+    return {k: v.detach().numpy().copy() for k, v in model.policy.state_dict().items()}
+
+
+def test_same_seed_bit_identical(tiny, tmp_path):
+    a = train(cfg_for(tiny, seed=3), tmp_path / "a")
+    b = train(cfg_for(tiny, seed=3), tmp_path / "b")
+    c = train(cfg_for(tiny, seed=4), tmp_path / "c")
+    pa, pb, pc = (_params(r / "final_model.zip") for r in (a, b, c))
+    assert all(np.array_equal(pa[k], pb[k]) for k in pa)
+    assert not all(np.array_equal(pa[k], pc[k]) for k in pa)
+
+    def rows(run):
+        out = []
+        for m in sorted((run / "monitor").glob("*.monitor.csv")):
+            for ln in m.read_text().splitlines()[2:]:
+                cells = ln.split(",")
+                out.append(cells[:2] + cells[3:])  # drop the wall-clock column "t"
+        return out
+
+    assert rows(a) == rows(b)
+
+
+def test_grouped_vec_env_matches_dummy(tiny):
+    from colav.training.ppo import _make_env
+    from colav.training.vec_env import GroupedSubprocVecEnv
+
+    fns = [lambda: _make_env("colav/MovingObstacles-v0", "qualitative", SHORT, None)
+           for _ in range(3)]
+    ref, grp = DummyVecEnv(fns), GroupedSubprocVecEnv(fns, n_workers=2)
+    try:
+        ref.seed(5)
+        grp.seed(5)
+        o1, o2 = ref.reset(), grp.reset()
+        assert np.array_equal(o1, o2)
+        rng = np.random.default_rng(0)
+        for _ in range(150):
+            a = rng.uniform(-1, 1, (3, 2)).astype(np.float32)
+            s1, s2 = ref.step(a), grp.step(a)
+            assert np.array_equal(s1[0], s2[0]) and np.array_equal(s1[1], s2[1])
+            assert np.array_equal(s1[2], s2[2])
+        assert grp.get_attr("render_mode") == [None, None, None]
+    finally:
+        grp.close()
+
+
+def test_resume_after_sigkill(tiny, tmp_path):
+    run = tmp_path / "killed"
+    cmd = [sys.executable, "-m", "colav.cli", "train", "--out", str(run), "--seed", "2",
+           "--hyperparams", str(tiny), "--steps", "200000", "--checkpoint-freq", "256",
+           "--vec-env", "dummy", "--no-progress", "--env-kwargs", json.dumps(SHORT)]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                            env={**os.environ, "PYTHONUNBUFFERED": "1"})
+    try:
+        deadline = time.time() + 120
+        while time.time() < deadline:
+            ck = latest_checkpoint(run) if (run / "checkpoints").exists() else None
+            if ck is not None and int(ck.stem.split("_")[1]) >= 768:
+                break
+            if proc.poll() is not None:
+                raise AssertionError(proc.stderr.read().decode())
+            time.sleep(0.2)
+        else:
+            raise AssertionError("no checkpoint within 120 s")
+    finally:
+        proc.send_signal(signal.SIGKILL)
+        proc.wait(timeout=30)
+    assert proc.returncode == -signal.SIGKILL
+    ck = latest_checkpoint(run)
+    ck_steps = int(ck.stem.split("_")[1])
+    # Shorten the remaining budget so the test is quick, then resume.
+    full = json.loads((run / "config.json").read_text())
+    full["train"]["total_timesteps"] = ck_steps + 512
+    (run / "config.json").write_text(json.dumps(full))
+    saved = PPO.load(ck)
+    resume(run)
+    final = PPO.load(run / "final_model.zip")
+    assert final.num_timesteps == ck_steps + 512
+    assert f"resumed from {ck.name} at {ck_steps} steps" in (run / "train.log").read_text()
+    # The resumed run started from the checkpoint's optimizer state (Adam step counts grow on).
+    s0 = saved.policy.optimizer.state_dict()["state"]
+    s1 = final.policy.optimizer.state_dict()["state"]
+    assert all(float(s1[k]["step"]) > float(s0[k]["step"]) for k in s0)
+    assert len(list((run / "monitor").glob("rank0.s*.monitor.csv"))) == 2
+
+
+@pytest.mark.slow
+def test_learns_path_following(tmp_path):
+    """Easy configuration (no obstacles): progress clearly improves within a small budget."""
+    easy = {"traffic": {"n_static": 0, "n_moving": 0, "path_length": 1500.0,
+                        "start_heading_spread": 0.5, "start_offset": 50.0}}
+    cfg = TrainConfig(reward="path", seed=0, total_timesteps=60_000, vec_env="auto",
+                      progress_bar=False, env_kwargs=easy, hyperparams="thesis",
+                      checkpoint_freq=10**9)
+    run = train(cfg, tmp_path / "learn")
+    from colav.plotting.training_curves import load_episodes
+
+    ep = load_episodes(run)
+    n = len(ep["progress"])
+    assert n >= 40
+    first, last = ep["progress"][: n // 5].mean(), ep["progress"][-n // 5:].mean()
+    assert last > first + 0.2, (first, last)
