@@ -187,9 +187,8 @@ def test_resume_after_sigkill(tiny, tmp_path):
     assert len(list((run / "monitor").glob("rank0.s*.monitor.csv"))) == 2
 
 
-@pytest.mark.slow
 def test_learns_path_following(tmp_path):
-    """Easy configuration (no obstacles): progress clearly improves within a small budget."""
+    """Easy configuration (no obstacles): the agent measurably improves within ~60k steps."""
     easy = {"traffic": {"n_static": 0, "n_moving": 0, "path_length": 1500.0,
                         "start_heading_spread": 0.5, "start_offset": 50.0}}
     cfg = TrainConfig(reward="path", seed=0, total_timesteps=60_000, vec_env="auto",
@@ -201,5 +200,10 @@ def test_learns_path_following(tmp_path):
     ep = load_episodes(run)
     n = len(ep["progress"])
     assert n >= 40
-    first, last = ep["progress"][: n // 5].mean(), ep["progress"][-n // 5:].mean()
-    assert last > first + 0.2, (first, last)
+    k = n // 5
+    print({key: (ep[key][:k].mean(), ep[key][-k:].mean())
+           for key in ("progress", "reached_goal", "l", "r")})
+    # Faster to the goal (shorter episodes), more often, with a higher return.
+    assert ep["reached_goal"][-k:].mean() >= ep["reached_goal"][:k].mean() + 0.25
+    assert ep["l"][-k:].mean() < 0.8 * ep["l"][:k].mean()
+    assert ep["r"][-k:].mean() > ep["r"][:k].mean()
