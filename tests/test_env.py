@@ -35,7 +35,7 @@ def rollout(env, seed, n=300, action_seed=123):
 @pytest.mark.parametrize("env_id", ENV_IDS)
 def test_gymnasium_check_env(env_id):
     env = gym.make(env_id)
-    check_env(env.unwrapped, skip_render_check=True)
+    check_env(env.unwrapped, skip_render_check=False)
 
 
 @pytest.mark.parametrize("env_id", ENV_IDS)
@@ -51,8 +51,16 @@ def test_same_seed_identical_rollouts(env_id):
     b_obs, b_rew = rollout(gym.make(env_id), seed=7)
     assert np.array_equal(a_obs, b_obs)
     assert np.array_equal(a_rew, b_rew)
-    c_obs, _ = rollout(gym.make(env_id), seed=8)
-    assert not np.array_equal(a_obs[:5], c_obs[:5])
+    # A different seed gives a different episode (the first observations may coincide when
+    # the randomised traffic starts beyond sensor range, so compare the worlds and rollouts).
+    a_env, c_env = gym.make(env_id), gym.make(env_id)
+    a_env.reset(seed=7)
+    c_env.reset(seed=8)
+    wa, wc = a_env.unwrapped.world, c_env.unwrapped.world
+    differs = (wa.own != wc.own or len(wa.ships) != len(wc.ships)
+               or not np.array_equal(wa.ships.p0, wc.ships.p0)
+               or not np.array_equal(wa.path.x_table, wc.path.x_table))
+    assert differs
 
 
 @pytest.mark.parametrize("env_id", ENV_IDS)

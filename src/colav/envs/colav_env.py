@@ -123,7 +123,7 @@ def _resolve_scenario(scenario, cfg: EnvConfig, options: dict):
 
 
 class ColavEnv(gym.Env):
-    metadata = {"render_modes": [], "render_fps": 10}
+    metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 10}
 
     def __init__(self, scenario: str | Any = "moving_obstacles", reward: str | Any = "qualitative",
                  config: EnvConfig | dict | None = None, render_mode: str | None = None,
@@ -157,6 +157,9 @@ class ColavEnv(gym.Env):
         self.action_space = gym.spaces.Box(-1.0, 1.0, (2,), dtype=np.float32)
         self._low, self._high = low.astype(np.float64), high.astype(np.float64)
         self.world = None
+        self._renderer = None
+        self._last_info: dict = {}
+        self._prev_info: dict = {}
 
     # -- API ------------------------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None):
@@ -169,7 +172,7 @@ class ColavEnv(gym.Env):
         collision = w.collision()
         terms = self.reward_fn.terms(self._transition(w.own, np.zeros(2), collision))
         self.last_terms = terms
-        return self._observation(terms.lam), self._info(collision, terms)
+        return self._render_hook((self._observation(terms.lam), self._info(collision, terms)))
 
     def step(self, action):
         if self.world is None:
@@ -196,8 +199,52 @@ class ColavEnv(gym.Env):
         self.last_terms = terms
         reached = self._reached_goal()
         terminated = bool(collision or reached)
-        return (self._observation(terms.lam), float(terms.total), terminated, False,
-                self._info(collision, terms, reached))
+        return self._render_hook((self._observation(terms.lam), float(terms.total), terminated,
+                                  False, self._info(collision, terms, reached)))
+
+    # -- rendering (colav.rendering reads snapshots only; pygame is imported lazily) -----------
+    def snapshot(self):
+        """Frozen, read-only :class:`~colav.world.snapshot.WorldSnapshot` of the current state."""
+        if self.world is None:
+            raise RuntimeError("call reset() before snapshot()")
+        from colav.world.snapshot import map_attribution, take_snapshot
+
+        # info["colreg"] is added by a wrapper after step returns: in "human" mode (drawn inside
+        # step) the panel shows the previous step's encounters.
+        colreg = self._last_info.get("colreg", self._prev_info.get("colreg"))
+        return take_snapshot(
+            self.world, nav=self.nav, lookahead=self.config.lookahead, scan=self.scan,
+            ray_angles=self.ray_angles, sector_index=self.pooler.kappa,
+            sector_distance=self.sector_distance, sensor_range=self.config.sensor.range,
+            reward_terms=self.last_terms.as_dict(), colreg=colreg,
+            attribution=map_attribution(getattr(self.scenario, "map_name", None)))
+
+    def render(self):
+        """``"rgb_array"``: a uint8 frame of shape ``colav.rendering.FRAME_SHAPE`` (600, 800, 3);
+        ``"human"``: draw the live window (returns None); no render mode: None."""
+        if self.render_mode is None:
+            gym.logger.warn("render() called without a render_mode; pass render_mode="
+                            "'human' or 'rgb_array' to gym.make")
+            return None
+        if self.world is None:
+            raise RuntimeError("call reset() before render()")
+        if self._renderer is None:
+            from colav.rendering.renderer2d import Renderer2D
+
+            self._renderer = Renderer2D(self.render_mode, fps=self.metadata["render_fps"])
+        return self._renderer.render(self.snapshot())
+
+    def close(self):
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+        super().close()
+
+    def _render_hook(self, result: tuple) -> tuple:
+        self._prev_info, self._last_info = self._last_info, result[-1]
+        if self.render_mode == "human":
+            self.render()
+        return result
 
     # -- internals ------------------------------------------------------------------------------
     def _sense(self) -> None:

@@ -1,0 +1,47 @@
+"""numpy inference of exported policies matches SB3's deterministic predict."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from colav.agents import NumpyPolicy, available_agents, load_agent
+
+
+def test_numpy_policy_matches_sb3_predict(tmp_path):
+    pytest.importorskip("stable_baselines3")
+    import gymnasium as gym
+    from stable_baselines3 import PPO
+
+    import colav  # noqa: F401
+    from colav.training.export import export_model
+
+    env = gym.make("colav/MovingObstacles-v0")
+    model = PPO("MlpPolicy", env, seed=0, device="cpu", policy_kwargs={
+        "net_arch": {"pi": [64, 64], "vf": [64, 64]}})
+    # Perturb the weights so the test does not pass on a near-zero initial action head.
+    import torch
+
+    with torch.no_grad():
+        for p in model.policy.parameters():
+            p.add_(0.3 * torch.randn_like(p))
+    model.save(tmp_path / "m.zip")
+    d = export_model(tmp_path / "m.zip", tmp_path / "agent", {"name": "test"})
+    pol = load_agent(str(d))
+    rng = np.random.default_rng(0)
+    obs = rng.uniform(env.observation_space.low, env.observation_space.high,
+                      (500, 34)).astype(np.float32)
+    ref, _ = model.predict(obs, deterministic=True)
+    got = pol.act(obs)
+    assert np.max(np.abs(ref - got)) < 1e-5
+    assert np.any(np.abs(got) == 1.0) and np.any(np.abs(got) < 0.99)  # clipping exercised
+    assert pol.meta["name"] == "test"
+
+
+def test_numpy_policy_validates():
+    pol = NumpyPolicy([np.eye(3)], [np.zeros(3)])
+    with pytest.raises(ValueError):
+        pol.act(np.zeros(4))
+    with pytest.raises(FileNotFoundError, match="shipped agents"):
+        load_agent("no-such-agent")
+    assert isinstance(available_agents(), list)
