@@ -306,7 +306,12 @@ def ship_risk(own_xy, own_vel, own_psi: float, ts_xy, ts_vel, l_pp: float,
     ut = u_tcpa(tcpa, dcpa, vr, cfg)
     uth = u_bearing(theta, cfg)
     ur = u_range(r, l_pp, cfg)
-    uv = u_velocity(*los_velocity(p, v_ts))
+    # u_V (Eq. 3.5.12) with the ship's own speed as denominator, thresholded exactly like the
+    # scalar hot path (the rotated components can differ from it in the last bit).
+    _, v_y = los_velocity(p, v_ts)
+    sp = np.hypot(v_ts[:, 0], v_ts[:, 1])
+    ok = (sp > _TINY) & (r > _TINY)
+    uv = np.where(ok, v_y / np.where(ok, sp, 1.0), 0.0)
     return RiskComponents(r, theta, dcpa, tcpa, vr, ud, ut, uth, ur, uv,
                           cri(ud, ut, uth, ur, uv, cfg))
 
@@ -335,11 +340,12 @@ class _ScalarCRI:
         wn, we = vn - on, ve - oe
         r = math.hypot(px, py)
         vr2 = wn * wn + we * we
-        # CPA (Eq. 2.2.12-2.2.13) and u_TCPA (Eq. 3.5.5/3.5.7, corrected)
-        if vr2 <= _TINY * _TINY:
+        vr = math.sqrt(vr2)
+        # CPA (Eq. 2.2.12-2.2.13) and u_TCPA (Eq. 3.5.5/3.5.7, corrected); same degenerate
+        # threshold as cpa()
+        if vr <= _TINY:
             dcpa, ut = r, 1.0
         else:
-            vr = math.sqrt(vr2)
             tcpa = -(px * wn + py * we) / vr2
             dcpa = abs(wn * py - we * px) / vr
             if tcpa >= 0.0:
