@@ -8,6 +8,24 @@ ENV_IDS = {
         "kwargs": {"scenario": "moving_obstacles"},
         "max_episode_steps": 2000,
     },
+    # COLREG encounter scenarios (colav.envs.encounters, issue 5).
+    **{f"colav/{cls}-v0": {
+        "entry_point": "colav.envs.colav_env:ColavEnv",
+        "kwargs": {"scenario": "colav.envs.encounters:EncounterScenario",
+                   "scenario_options": {"encounter": enc}},
+        "max_episode_steps": 1500,
+    } for cls, enc in (("HeadOn", "head_on"), ("CrossingStarboard", "crossing_starboard"),
+                       ("CrossingPort", "crossing_port"), ("Overtaking", "overtaking"),
+                       ("Overtaken", "overtaken"))},
+    # Real coastlines with synthetic traffic, and the Göteborg AIS replay (colav.envs.coastal).
+    **{f"colav/{name}-v0": {
+        "entry_point": "colav.envs.colav_env:ColavEnv",
+        "kwargs": {"scenario": f"colav.envs.coastal:{cls}", "scenario_options": {}},
+        "max_episode_steps": steps,
+    } for name, cls, steps in (("Trondheim", "TrondheimScenario", 3000),
+                               ("OrlandAgdenes", "OrlandAgdenesScenario", 4000),
+                               ("Froan", "FroanScenario", 2500),
+                               ("GoteborgReplay", "GoteborgReplayScenario", 1500))},
 }
 
 

@@ -82,6 +82,19 @@ class StaticPolygons:
     def __len__(self) -> int:
         return len(self.geometries)
 
+    def __getstate__(self):
+        # shapely STRtrees do not pickle: drop them and rebuild them on unpickling.
+        state = self.__dict__.copy()
+        state["edge_tree"] = state["poly_tree"] = None
+        return state
+
+    def __setstate__(self, state):
+        self.__dict__.update(state)
+        if len(self.a):
+            self.edge_tree = shapely.STRtree(shapely.linestrings(np.stack([self.a, self.b], 1)))
+        if len(self.geometries):
+            self.poly_tree = shapely.STRtree(self.geometries)
+
     def edges_near(self, x: float, y: float, radius: float) -> np.ndarray:
         """Indices of edges whose bounding box meets the square of half-size ``radius``."""
         if self.edge_tree is None:

@@ -1,0 +1,168 @@
+"""Named threshold presets of the COLREG judge. Every verdict records the preset it used.
+
+=================  ==========================================================================
+preset             source
+=================  ==========================================================================
+``colav``          default. The Minne 2017 / Hagen 2023 scoring, with distances **scaled to the
+                   colav own ship** (CyberShip II x10: L = 12.55 m, U = 10 m/s, turning radius
+                   ~85 m, sensor range 1.5 km) and measured **hull to hull** (the encounter
+                   scenarios use 200 m target ships, for which a centre distance says little).
+                   Built by :func:`colav_preset`; see docs/colregs.md for each number.
+``minne2017``      Minne 2017 metric set as configured in the colav-simulator ``evaluator.yaml``
+                   (small vessel): centre distances, no r_pref band.
+``hagen2023``      as ``minne2017`` plus Hagen et al. 2023's r_pref band (gamma_min = 0.2).
+``autoverification``  AutoVerification (Hagen's public Python) AIS defaults: ship-scale ranges.
+=================  ==========================================================================
+
+Angles are in degrees, distances in metres, times in seconds, speeds in m/s.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, replace
+
+
+@dataclass(frozen=True)
+class ThresholdPreset:
+    """All thresholds and weights of the judge (see docs/colregs.md for each formula)."""
+
+    name: str = "colav"
+    # -- which distance the safety terms use --------------------------------------------------
+    distance_measure: str = "hull"
+    """``"hull"``: hull-to-hull clearance; ``"centre"``: centre-to-centre distance."""
+    # -- stages (Woerner/Minne); always centre ranges (radar range) ----------------------------
+    r_stage2: float = 1500.0
+    """Range at which COLREG applies and the situation is latched [m]."""
+    r_stage3: float = 750.0
+    """Range below which the stand-on vessel may act (17(a)(ii)) [m]."""
+    r_stage4: float = 300.0
+    """Close quarters: the stand-on vessel must act (17(b)) [m]."""
+    # -- classification -------------------------------------------------------------------------
+    head_on_angle: float = 13.0
+    """Head-on if |beta| and |alpha| are both below this [deg]."""
+    overtaking_sector: float = 112.5
+    """Abaft-the-beam limit of the overtaking sector (22.5 deg abaft the beam) [deg]."""
+    overtaking_bearing: float = 45.0
+    """The overtaken vessel must be within +-this of the overtaker's bow [deg]."""
+    overtaking_speed_margin: float = 0.0
+    """The overtaker must be faster by more than this [m/s]."""
+    crossing_alpha_crit: float = -10.0
+    """Give-way crossing needs alpha < this (OS seen on the TS's port side) [deg]."""
+    # -- safety (S_r ladder, S_theta pose) --------------------------------------------------------
+    r_pref: float = 200.0
+    r_min: float = 100.0
+    r_nm: float = 50.0
+    """Near-miss distance (hard violation below it) [m]."""
+    r_col: float = 25.0
+    gamma_min: float = 0.1
+    gamma_nm: float = 0.3
+    gamma_col: float = 0.6
+    w_range: float = 0.5
+    w_pose: float = 0.5
+    pose_cutoff: float | None = 200.0
+    """colav addition: at a safety distance >= this the pose part S_theta counts as 1 (a pass
+    this far clear is safe whatever the pose). ``None`` = the published formula [m]."""
+    # -- manoeuvre detection and magnitude -------------------------------------------------------
+    course_rate_eps: float = 0.3
+    """Course rate that marks a manoeuvre in progress [deg/s]."""
+    speed_rate_eps: float = 0.05
+    """Speed rate that marks a manoeuvre in progress [m/s^2]."""
+    course_md: float = 2.0
+    """Minimum detectable course change [deg]."""
+    speed_md: float = 0.2
+    """Minimum detectable speed change [m/s]."""
+    course_app: float = 30.0
+    """Readily apparent course change (rule 8(b)) [deg]."""
+    speed_app_rel: float = 0.5
+    """Readily apparent relative speed change (halve it) [-]."""
+    speed_app_abs: float = 5.0
+    """A speed change of at least this is apparent anyway [m/s]."""
+    r_max: float = 0.5
+    """Largest non-apparent / stand-on manoeuvre penalty R_max [-]."""
+    # -- rule weights ----------------------------------------------------------------------
+    starboard_limit: float = 15.0
+    """phi_SB: starboard alteration that fully satisfies rule 14 [deg]."""
+    gamma_nsm: float = 0.5
+    gamma_delay: float = 0.2
+    gamma_sts: float = 0.6
+    gamma_ahead_cr: float = 0.5
+    gamma_ahead_ot: float = 0.3
+    gamma_port_turn: float = 0.7
+    """Stand-on port-turn penalty (17(c), Minne) [-]."""
+    stage3_weight: float = 0.5
+    """Stand-on manoeuvre penalties are multiplied by this in stage 3 (0 in stage 4) [-]."""
+    port_turn_limit: float = 15.0
+    """A stand-on port turn of at least this is a hard violation [deg]."""
+    compliance_threshold: float = 0.7
+    """tau: an encounter complies if its rule score >= tau and no hard violation occurred [-]."""
+
+    def __post_init__(self):
+        if self.distance_measure not in ("hull", "centre"):
+            raise ValueError("distance_measure must be 'hull' or 'centre'")
+        if not self.r_stage2 > self.r_stage3 > self.r_stage4 >= 0:
+            raise ValueError("need r_stage2 > r_stage3 > r_stage4 >= 0")
+        if not self.r_pref >= self.r_min > self.r_nm > self.r_col >= 0:
+            raise ValueError("need r_pref >= r_min > r_nm > r_col >= 0")
+        if self.gamma_min + self.gamma_nm + self.gamma_col > 1.0 + 1e-9:
+            raise ValueError("gamma_min + gamma_nm + gamma_col must be <= 1")
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
+def colav_preset(hull_length: float = 12.55, speed: float = 10.0,
+                 sensor_range: float = 1500.0) -> ThresholdPreset:
+    """The default preset scaled to an own ship of ``hull_length`` [m] and ``speed`` [m/s].
+
+    * clearances ``r_col, r_nm, r_min, r_pref = 2, 4, 8, 16 L`` (25/50/100/200 m for L = 12.55;
+      the colav-simulator small-vessel ladder 30/50/100/190 m is the same ladder for a ~12 m boat);
+    * ``r_stage2 = sensor range`` (the own ship cannot see farther; thesis Table 3.3.2),
+      ``r_stage3 = r_stage2 / 2`` (colav-simulator 1100/2500 = 0.44, AIS 3000/6000 = 0.5),
+      ``r_stage4 = 30 s x speed`` (300 m: half a 200 m target ship + a tactical diameter);
+    * speed thresholds in proportion to the speed (0.2 m/s and 5 m/s at 10 m/s).
+    """
+    L, U = float(hull_length), float(speed)
+    return ThresholdPreset(
+        name="colav", distance_measure="hull",
+        r_stage2=float(sensor_range), r_stage3=0.5 * float(sensor_range), r_stage4=30.0 * U,
+        r_col=2 * L, r_nm=4 * L, r_min=8 * L, r_pref=16 * L, pose_cutoff=16 * L,
+        speed_md=0.02 * U, speed_app_abs=0.5 * U,
+    )
+
+
+_MINNE = ThresholdPreset(
+    name="minne2017", distance_measure="centre",
+    r_stage2=2500.0, r_stage3=1100.0, r_stage4=200.0,
+    head_on_angle=13.0, crossing_alpha_crit=-10.0,
+    r_pref=100.0, r_min=100.0, r_nm=50.0, r_col=30.0, gamma_min=0.0, gamma_nm=0.4,
+    gamma_col=0.6, pose_cutoff=None, starboard_limit=10.0, course_rate_eps=0.3, gamma_nsm=0.5,
+    gamma_delay=0.2, gamma_sts=0.6, port_turn_limit=10.0,
+)
+
+PRESETS: dict[str, ThresholdPreset] = {
+    "colav": colav_preset(),
+    "minne2017": _MINNE,
+    "hagen2023": replace(_MINNE, name="hagen2023", r_pref=190.0, gamma_min=0.2, gamma_nm=0.3,
+                         gamma_col=0.5),
+    "autoverification": ThresholdPreset(
+        name="autoverification", distance_measure="centre",
+        r_stage2=6000.0, r_stage3=3000.0, r_stage4=400.0, head_on_angle=30.0,
+        crossing_alpha_crit=0.0, overtaking_speed_margin=0.2,
+        r_pref=1500.0, r_min=1000.0, r_nm=800.0, r_col=200.0, gamma_min=0.0, gamma_nm=0.4,
+        gamma_col=0.6, pose_cutoff=None, starboard_limit=20.0, course_rate_eps=4.0,
+        speed_rate_eps=0.5,
+        port_turn_limit=20.0,
+    ),
+}
+
+
+def get_preset(preset: str | ThresholdPreset | None = None) -> ThresholdPreset:
+    """A preset by name (``None`` = ``"colav"``) or the preset object itself."""
+    if preset is None:
+        return PRESETS["colav"]
+    if isinstance(preset, ThresholdPreset):
+        return preset
+    try:
+        return PRESETS[preset]
+    except KeyError:
+        raise ValueError(f"unknown COLREG preset {preset!r}; valid: {sorted(PRESETS)}") from None

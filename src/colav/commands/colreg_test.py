@@ -1,0 +1,55 @@
+"""``colav colreg-test``: run the COLREG encounter scenarios, judge them and write the table."""
+
+from __future__ import annotations
+
+import argparse
+
+
+def _run(args) -> int:
+    from colav.evaluation.colreg_harness import run_colreg_tests
+
+    opts = {}
+    if args.ts_behaviour != "none":
+        opts["ts_behaviour"] = args.ts_behaviour
+    if args.variation is not None:
+        opts["bearing_variation"] = opts["course_variation"] = args.variation
+    res = run_colreg_tests(args.policy, scenarios=args.scenarios, episodes=args.episodes,
+                           seed=args.seed, preset=args.preset, out_dir=args.out,
+                           figures=not args.no_figures, scenario_options=opts or None)
+    from colav.evaluation.colreg_harness import markdown_table
+
+    print(markdown_table(res.table, args.preset))
+    if args.out:
+        for path in res.files.values():
+            print(f"wrote {path}")
+    return 0
+
+
+def add_parser(sub: argparse._SubParsersAction) -> None:
+    from colav.colregs.presets import PRESETS
+    from colav.colregs.scripted import SCRIPTED_POLICIES
+
+    p = sub.add_parser(
+        "colreg-test",
+        help="run the COLREG encounter scenarios with a policy and judge COLREG compliance",
+        description="Runs head-on, crossing (starboard/port), overtaking and overtaken "
+                    "encounters with seeded +-5 deg variation, judges every episode objectively "
+                    "(docs/colregs.md) and writes a table like thesis Table 4.2.1 (Markdown + "
+                    "CSV), a per-episode verdict CSV and trajectory figures.")
+    p.add_argument("--policy", default="hold_course",
+                   help=f"scripted policy ({', '.join(SCRIPTED_POLICIES)}) or path to a "
+                        "Stable-Baselines3 PPO .zip (needs the 'train' extra)")
+    p.add_argument("--scenarios", default="all",
+                   help="'all' or a comma list of head_on, crossing_starboard, crossing_port, "
+                        "overtaking, overtaken")
+    p.add_argument("--episodes", type=int, default=100, help="episodes per scenario (100)")
+    p.add_argument("--seed", type=int, default=0, help="seed of the first episode (0)")
+    p.add_argument("--preset", default="colav", choices=sorted(PRESETS),
+                   help="judge threshold preset (colav)")
+    p.add_argument("--ts-behaviour", default="none", choices=["none", "colreg"],
+                   help="target ships: constant velocity (none, thesis) or rule-based (colreg)")
+    p.add_argument("--variation", type=float, default=None,
+                   help="half-width of the bearing and course variation [deg] (scenario default)")
+    p.add_argument("--out", default=None, help="output directory (tables, CSV, figures)")
+    p.add_argument("--no-figures", action="store_true", help="skip the figures")
+    p.set_defaults(func=_run)

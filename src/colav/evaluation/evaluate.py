@@ -1,0 +1,237 @@
+"""Evaluate a policy on a scenario: per-episode outcomes, a table, and overview figures.
+
+``evaluate(policy, scenario, episodes, out_dir)`` runs ``episodes`` seeded episodes through
+:func:`colav.evaluation.rollout.record_episode` and writes into ``out_dir``:
+
+* ``episodes.csv`` / ``summary.json``: per episode success (goal reached without collision),
+  collision, grounding (collision with land), ship collision, progress, mean and max |CTE|,
+  steps, return; with the COLREG judge of :mod:`colav.colregs` (issue 4) the number of judged
+  encounters, compliant ones and hard violations per episode, and ``colreg_verdicts.csv`` with
+  every verdict;
+* ``records/episode_<seed>.npz``: the :class:`EpisodeRecord` of each episode;
+* ``overview_<scenario>_<seed>.png``: the map figure (thesis Fig. 4.1.1-4.1.3 / 4.2.7 style).
+
+Every table and figure of a synthetic-traffic scenario carries the caveat
+(:data:`colav.envs.coastal.SYNTHETIC_NOTE`).
+
+Policies: a scripted name (``los``: the observation-based :class:`~colav.policies.LOSPolicy`
+with the env's 3 km look-ahead; ``los-path``: :class:`PathLOSPolicy`, a classic LOS path
+follower with a short look-ahead that reads the reference path — the feasibility check) or the
+path of a Stable-Baselines3 ``.zip`` (PPO, needs the ``train`` extra).
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+SCRIPTED = ("los", "los-path")
+
+
+class PathLOSPolicy:
+    """Line-of-sight path follower with look-ahead ``lookahead`` [m] on the env's path.
+
+    ``psi_d = atan2(p(s + lookahead) - p_own)``; yaw command ``clip(gain * (psi_d - psi) -
+    damping * r, -1, 1)``, full thrust. It reads the reference path from the env (privileged:
+    a guidance baseline, not an agent) and is used to check that a scenario's path is feasible.
+    """
+
+    def __init__(self, env=None, lookahead: float = 150.0, gain: float = 3.0,
+                 damping: float = 4.0, thrust: float = 1.0):
+        self.env, self.lookahead, self.gain = env, float(lookahead), float(gain)
+        self.damping, self.thrust = float(damping), float(thrust)
+
+    def bind(self, env) -> PathLOSPolicy:
+        self.env = env
+        return self
+
+    def act(self, obs) -> np.ndarray:
+        base = self.env.unwrapped
+        w, nav = base.world, base.nav
+        xl, yl = w.path.position(nav.s + self.lookahead)
+        o = w.own
+        err = (math.atan2(yl - o.y, xl - o.x) - o.psi + math.pi) % (2 * math.pi) - math.pi
+        yaw = min(max(self.gain * err - self.damping * o.r, -1.0), 1.0)
+        return np.array([self.thrust, yaw], np.float32)
+
+    __call__ = act
+
+
+def make_policy(spec: str, env):
+    """A policy from a scripted name or an SB3 ``.zip`` path; returns ``(policy, name)``."""
+    if spec == "los":
+        from colav.policies import LOSPolicy
+
+        return LOSPolicy(), "los"
+    if spec == "los-path":
+        return PathLOSPolicy(env), "los-path"
+    path = Path(spec)
+    if path.suffix == ".zip":
+        if not path.is_file():
+            raise FileNotFoundError(f"agent file not found: {path}")
+        try:
+            from stable_baselines3 import PPO
+        except ImportError:
+            raise ImportError("loading an SB3 agent needs the train extra: "
+                              "pip install 'colav[train]'") from None
+        model = PPO.load(str(path), device="cpu")
+
+        def act(obs):
+            a, _ = model.predict(obs, deterministic=True)
+            return a
+
+        return act, path.stem
+    raise ValueError(f"unknown policy {spec!r}: use one of {SCRIPTED} or an SB3 .zip path")
+
+
+def _judge():
+    """The COLREG judge of issue 4 (``colav.colregs.judge.judge_episode``) if installed."""
+    try:
+        from colav.colregs.judge import judge_episode
+    except ImportError:
+        return None
+    return judge_episode
+
+
+def episode_row(rec, env_world_polygons=None) -> dict:
+    """Outcome row of one :class:`EpisodeRecord` (grounding = collision with land)."""
+    o = rec.outcome
+    grounding = False
+    ship_collision = False
+    if o.get("collision"):
+        grounding = bool(rec.meta.get("grounding", False))
+        ship_collision = not grounding
+    return {
+        "seed": rec.meta.get("seed"),
+        "success": bool(o.get("reached_goal")) and not o.get("collision"),
+        "collision": bool(o.get("collision")),
+        "grounding": grounding,
+        "ship_collision": ship_collision,
+        "progress": round(float(o.get("progress", 0.0)), 4),
+        "mean_abs_cte": round(float(np.mean(np.abs(rec.cte))), 2),
+        "max_abs_cte": round(float(np.max(np.abs(rec.cte))), 2),
+        "steps": int(o.get("steps", rec.n_steps)),
+        "return": round(float(o.get("return", 0.0)), 3),
+        "min_ship_distance": round(_min_ship_distance(rec), 1),
+    }
+
+
+def _min_ship_distance(rec) -> float:
+    if rec.ship_pos.shape[1] == 0:
+        return float("inf")
+    d = np.hypot(rec.ship_pos[..., 0] - rec.own[:, None, 0], rec.ship_pos[..., 1] - rec.own[:, None, 1])
+    return float(d.min())
+
+
+def evaluate(policy: str, scenario: str = "froan", episodes: int = 5, out_dir=None,
+             seed: int = 0, figures: bool = True, traffic: bool = True,
+             max_steps: int | None = None) -> dict:
+    """Run and record ``episodes`` episodes; write the table, summary and figures to ``out_dir``."""
+    import gymnasium as gym
+
+    import colav  # noqa: F401  (registers the envs)
+    from colav.envs.coastal import ENV_OF, SCENARIO_CLASSES
+    from colav.evaluation.rollout import record_episode
+
+    if scenario in ENV_OF:
+        env_id = ENV_OF[scenario]
+    elif scenario in gym.registry:
+        env_id = scenario
+    else:
+        raise ValueError(f"unknown scenario {scenario!r}; valid: {sorted(SCENARIO_CLASSES)} or "
+                         f"a registered env id")
+    opts = {} if scenario == "goteborg_replay" or scenario not in ENV_OF else {"traffic": traffic}
+    env = gym.make(env_id, scenario_options=opts) if opts else gym.make(env_id)
+    pol, pol_name = make_policy(policy, env)
+    base = env.unwrapped
+    note = getattr(base.scenario, "traffic_note", "")
+    out = Path(out_dir) if out_dir is not None else None
+    if out is not None:
+        (out / "records").mkdir(parents=True, exist_ok=True)
+    judge = _judge()
+    rows, figs, verdict_rows = [], [], []
+    for k in range(episodes):
+        ep_seed = seed + k
+        rec = record_episode(env, pol, seed=ep_seed, max_steps=max_steps, policy_name=pol_name)
+        w = base.world
+        grounded = bool(rec.outcome.get("collision")) and len(w.polygons) > 0 and \
+            w.polygons.intersects(_hull_polygon(w))
+        rec.meta["grounding"] = grounded
+        rec.meta["traffic_note"] = note
+        row = episode_row(rec)
+        if judge is not None:
+            try:
+                verdicts = [v for v in judge(rec) if v.applicable]
+                row["colreg_encounters"] = len(verdicts)
+                row["colreg_compliant"] = sum(bool(v.compliant) for v in verdicts)
+                row["colreg_hard_violations"] = sum(bool(v.hard_violation) for v in verdicts)
+                row["colreg_situations"] = "+".join(v.situation for v in verdicts)
+                for v in verdicts:
+                    verdict_rows.append({"seed": ep_seed, **v.as_dict()})
+            except Exception as exc:  # the judge is optional; never lose an evaluation to it
+                row["colreg_error"] = str(exc)
+        rows.append(row)
+        if out is not None:
+            rec.save(out / "records" / f"episode_{ep_seed}.npz")
+            if figures:
+                from colav.plotting.map_figures import overview_figure
+
+                figs.append(str(overview_figure(rec, out / f"overview_{scenario}_{ep_seed}.png")))
+    summary = {
+        "env_id": env_id, "scenario": scenario, "policy": pol_name, "episodes": episodes,
+        "traffic": traffic, "traffic_note": note,
+        "success_rate": float(np.mean([r["success"] for r in rows])) if rows else 0.0,
+        "collision_rate": float(np.mean([r["collision"] for r in rows])) if rows else 0.0,
+        "grounding_rate": float(np.mean([r["grounding"] for r in rows])) if rows else 0.0,
+        "mean_progress": float(np.mean([r["progress"] for r in rows])) if rows else 0.0,
+        "mean_abs_cte": float(np.mean([r["mean_abs_cte"] for r in rows])) if rows else 0.0,
+        "colreg_judge": judge is not None,
+        "figures": figs,
+    }
+    if out is not None:
+        with open(out / "episodes.csv", "w", newline="", encoding="utf-8") as fh:
+            if note:
+                fh.write(f"# {note}\n")
+            fields = list(rows[0]) if rows else ["seed"]
+            wr = csv.DictWriter(fh, fieldnames=fields)
+            wr.writeheader()
+            wr.writerows(rows)
+        if verdict_rows:
+            with open(out / "colreg_verdicts.csv", "w", newline="", encoding="utf-8") as fh:
+                if note:
+                    fh.write(f"# {note}\n")
+                fields = sorted({k for r in verdict_rows for k in r}, key=lambda k: (k != "seed", k))
+                wr = csv.DictWriter(fh, fieldnames=fields)
+                wr.writeheader()
+                wr.writerows(verdict_rows)
+        with open(out / "summary.json", "w", encoding="utf-8") as fh:
+            json.dump({**summary, "episodes_table": rows}, fh, indent=2, default=str)
+    summary["rows"] = rows
+    return summary
+
+
+def _hull_polygon(world):
+    import shapely
+
+    return shapely.Polygon(world.own_hull())
+
+
+def format_table(summary: dict) -> str:
+    """A plain-text table of the episode rows, with the traffic caveat line."""
+    rows = summary["rows"]
+    cols = ["seed", "success", "collision", "grounding", "progress", "mean_abs_cte", "steps"]
+    if rows and "colreg_encounters" in rows[0]:
+        cols += ["colreg_encounters", "colreg_compliant"]
+    lines = [f"{summary['scenario']} / {summary['policy']}: {summary['episodes']} episodes"]
+    if summary.get("traffic_note"):
+        lines.append(f"NOTE: {summary['traffic_note']}")
+    lines.append("  ".join(f"{c.replace('colreg_', 'colreg ')[:14]:>14}" for c in cols))
+    for r in rows:
+        lines.append("  ".join(f"{str(r.get(c, '')):>14}" for c in cols))
+    lines.append(f"success rate {summary['success_rate']:.2f}, collision rate "
+                 f"{summary['collision_rate']:.2f}, grounding rate {summary['grounding_rate']:.2f}")
+    return "\n".join(lines)
