@@ -73,8 +73,15 @@ def resolve_policy(policy):
                 raise FileNotFoundError(f"agent file not found: {s}")
             p = SB3Policy(s)
             return p, p.name
+        from colav.agents import available_agents, load_agent
+
+        if s in available_agents() or (Path(s) / "policy.npz").exists():
+            agent = load_agent(s)
+            return agent, f"agent:{Path(s).name}"
         raise ValueError(f"unknown policy {s!r}: give a scripted name "
-                         f"({', '.join(sorted(SCRIPTED_POLICIES))}) or a path to an SB3 .zip")
+                         f"({', '.join(sorted(SCRIPTED_POLICIES))}), a shipped agent "
+                         f"({', '.join(available_agents()) or 'none yet'}) or a path to an "
+                         f"SB3 .zip")
     if not (hasattr(policy, "act") or callable(policy)):
         raise TypeError("policy must have act(obs) or be callable")
     return policy, getattr(policy, "name", type(policy).__name__)

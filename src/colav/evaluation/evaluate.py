@@ -85,7 +85,12 @@ def make_policy(spec: str, env):
             return a
 
         return act, path.stem
-    raise ValueError(f"unknown policy {spec!r}: use one of {SCRIPTED} or an SB3 .zip path")
+    from colav.agents import available_agents, load_agent
+
+    if spec in available_agents() or (path / "policy.npz").exists():
+        return load_agent(spec), f"agent:{path.name}"
+    raise ValueError(f"unknown policy {spec!r}: use one of {SCRIPTED}, a shipped agent "
+                     f"({', '.join(available_agents()) or 'none yet'}) or an SB3 .zip path")
 
 
 def _judge():

@@ -1,0 +1,113 @@
+"""``colav demo``: the shipped agents through the COLREG suite and a real-world scenario, with a
+self-contained Markdown report (tables, trajectory figures, training curves)."""
+
+from __future__ import annotations
+
+import json
+import sys
+import time
+from pathlib import Path
+
+from colav.agents import AGENT_DIR, available_agents
+
+COLREG_SCENARIOS = "head_on,crossing_starboard,crossing_port,overtaking,overtaken"
+
+
+def _say(msg: str) -> None:
+    print(msg, flush=True)
+
+
+def run_demo(out_dir="colav-demo", episodes: int = 10, real_scenario: str = "trondheim",
+             real_episodes: int = 3, agents: list[str] | None = None, seed: int = 0,
+             baseline: bool = True) -> Path:
+    """Run the demo and return the path of ``report.md``."""
+    from colav.evaluation.colreg_harness import markdown_table, run_colreg_tests
+    from colav.evaluation.evaluate import evaluate
+    from colav.plotting.training_curves import write_training_figures
+
+    out = Path(out_dir).resolve()
+    out.mkdir(parents=True, exist_ok=True)
+    agents = list(agents) if agents else available_agents()
+    # Baselines without collision avoidance: hold_course follows the straight encounter path,
+    # los-path is the LOS path follower (150 m look-ahead) on coastal paths.
+    colreg_policies = list(agents) + (["hold_course"] if baseline else [])
+    real_policies = list(agents) + (["los-path"] if baseline else [])
+    if not agents:
+        _say("note: this colav build ships no trained agents; running the LOS baseline only")
+    n_stages = len(colreg_policies) + len(real_policies) + len(agents)
+    stage = 0
+    t0 = time.perf_counter()
+    lines = [f"# colav demo report", "",
+             f"Generated {time.strftime('%Y-%m-%d %H:%M:%S')} by `colav demo` "
+             f"({episodes} episodes per COLREG scenario, {real_episodes} in "
+             f"{real_scenario}, seeds from {seed}). Deterministic policies.", ""]
+
+    if agents:
+        lines += ["## Shipped agents", "",
+                  "| agent | reward | training steps | training wall time | command |",
+                  "|---|---|---|---|---|"]
+        for a in agents:
+            meta = json.loads((AGENT_DIR / a / "agent.json").read_text())
+            tr = meta.get("training", {})
+            lines.append(f"| {a} | {meta.get('reward', '?')} | {tr.get('steps', '?')} | "
+                         f"{tr.get('wall_time_h', '?')} h | `{meta.get('command', '?')}` |")
+        lines.append("")
+
+    lines += ["## COLREG suite", "",
+              "Thesis criterion: no collision, target kept on the port side in head-on, astern "
+              "passing in crossings (the own ship gives way in every situation). COLREG scores: "
+              "the objective judge (docs/colregs.md); crossing from port makes the own ship "
+              "stand-on under rule 17.", ""]
+    for pol in colreg_policies:
+        stage += 1
+        _say(f"[{stage}/{n_stages}] COLREG suite, {pol}: 5 scenarios x {episodes} episodes")
+        res = run_colreg_tests(pol, scenarios=COLREG_SCENARIOS, episodes=episodes, seed=seed,
+                               out_dir=out / "colreg" / pol, figures=True)
+        lines += [f"### {pol}", "", markdown_table(res.table, "colav"), ""]
+        fig = out / "colreg" / pol / "fig_encounters.png"
+        if fig.exists():
+            lines += [f"![{pol} COLREG encounters]({fig.relative_to(out)})", ""]
+
+    lines += [f"## Real-world scenario: {real_scenario}", "",
+              "**Traffic is synthetic** (modelled on public knowledge of these waters, not real "
+              "AIS). Map data © OpenStreetMap contributors (ODbL).", "",
+              "| policy | episodes | success | collision | grounding | mean progress |",
+              "|---|---|---|---|---|---|"]
+    figs = []
+    for pol in real_policies:
+        stage += 1
+        _say(f"[{stage}/{n_stages}] {real_scenario}, {pol}: {real_episodes} episodes")
+        s = evaluate(pol, scenario=real_scenario, episodes=real_episodes,
+                     out_dir=out / "real" / pol, seed=seed, figures=True)
+        lines.append(f"| {pol} | {s['episodes']} | {100 * s['success_rate']:.0f} % | "
+                     f"{100 * s['collision_rate']:.0f} % | {100 * s['grounding_rate']:.0f} % | "
+                     f"{s['mean_progress']:.2f} |")
+        figs += [(pol, Path(f)) for f in s["figures"][:1]]
+    lines.append("")
+    for pol, f in figs:
+        lines += [f"![{pol} in {real_scenario}]({f.relative_to(out)})", ""]
+
+    if agents:
+        lines += ["## Training curves of the shipped agents", ""]
+        for a in agents:
+            stage += 1
+            _say(f"[{stage}/{n_stages}] training curves, {a}")
+            paths = write_training_figures(AGENT_DIR / a, out / "training" / a)
+            lines += [f"### {a}", ""] + [f"![{a} {p.stem}]({p.relative_to(out)})"
+                                          for p in paths] + [""]
+    lines += [f"_Demo wall time {time.perf_counter() - t0:.0f} s._", ""]
+    report = out / "report.md"
+    report.write_text("\n".join(lines), encoding="utf-8")
+    return report
+
+
+def main_cli(args) -> int:
+    report = run_demo(args.out, episodes=100 if args.full else args.episodes,
+                      real_scenario=args.scenario, real_episodes=args.real_episodes,
+                      seed=args.seed)
+    _say(f"report written to {report}")
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main_cli(None))
