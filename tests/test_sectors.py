@@ -565,3 +565,27 @@ def test_closest_ray_of_the_sector_decides(pooler):
     scan, v = sense(make_world(ships_of(far, near)), pooler)
     assert set(scan.target[127:][scan.moving[127:]].tolist()) == {0, 1}
     assert v[8] == pytest.approx([0.0, 2.0], abs=1e-9)
+
+
+def test_moving_pooling_reports_the_nearest_ship_return():
+    """A ship covering a few rays of a wide sector: feasibility pooling reads the sector as free
+    (there is an opening beside the ship), the "nearest" mode reports the ship's distance."""
+    p = SectorPooler(N, D, GAMMA, W, S_R)
+    x = np.full(N, S_R)
+    moving = np.zeros(N, bool)
+    x[10:16], moving[10:16] = 500.0, True       # a ship abeam to port, sector 0 (53 rays)
+    x[170:173] = 300.0                          # a static rock on the other side, sector 8
+    feas = p.pool(x)
+    near = p.pool(x, moving)
+    assert feas[0] == S_R and near[0] == 500.0
+    assert feas[8] == near[8] == S_R            # static returns keep feasibility pooling
+    mirrored = p.pool(x[::-1], moving[::-1])
+    assert np.array_equal(mirrored, near[::-1])
+
+
+def test_env_uses_moving_pooling_by_default():
+    from colav.envs.colav_env import ColavEnv
+
+    assert ColavEnv().config.sensor.moving_pooling == "nearest"
+    with pytest.raises(ValueError):
+        ColavEnv(sensor={"moving_pooling": "max"})

@@ -268,7 +268,8 @@ class ColavEnv(gym.Env):
         self.scan = cast_rays(o.x, o.y, o.psi, sc.n_rays, sc.range,
                               c.centers if len(c) else None, c.radii if len(c) else None,
                               a, b, vel, owner)
-        self.sector_distance = self.pooler.pool(self.scan.distance)
+        self.sector_distance = self.pooler.pool(
+            self.scan.distance, self.scan.moving if sc.moving_pooling == "nearest" else None)
         self.sector_velocity = self.pooler.velocities(o.psi, self.scan.distance,
                                                       self.scan.velocity, self.scan.moving)
 

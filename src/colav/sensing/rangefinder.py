@@ -47,6 +47,11 @@ class SensorConfig:
     """Width W that an opening must exceed in feasibility pooling [m]. Source: thesis App. A names
     the vessel width; the author's gym-auv fork used 2 x 1.255 units = 25.1 m (anchor §3.4). The
     physical 2.9 m beam would make pooling inert (one 2-degree ray gap is 3.5 m wide at 100 m)."""
+    moving_pooling: str = "nearest"
+    """How a sector pools target-ship returns [-]: "nearest" (the nearest ship return caps the
+    feasibility-pooled distance) or "feasibility" (thesis App. A for every return). Source:
+    colav choice, see SectorPooler and docs/sensing.md: with "feasibility" a ship in a wide
+    sector stays invisible until seconds before contact."""
     velocity_scale: float = 15.0
     """Sector velocities are divided by this and clipped to [-1, 1] in the observation [m/s].
     Source: colav choice; target ships sail at most about 12 m/s."""
@@ -56,6 +61,9 @@ class SensorConfig:
             raise ValueError("n_rays must be an even number >= 4 (mirror symmetry)")
         if not 1 <= self.n_sectors <= self.n_rays:
             raise ValueError("n_sectors must be in [1, n_rays]")
+        if self.moving_pooling not in ("nearest", "feasibility"):
+            raise ValueError(f"moving_pooling must be 'nearest' or 'feasibility', got "
+                             f"{self.moving_pooling!r}")
         for name in ("range", "gamma_c", "feasibility_width", "velocity_scale"):
             v = getattr(self, name)
             if not (math.isfinite(v) and v > 0):

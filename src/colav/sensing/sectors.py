@@ -87,7 +87,17 @@ def feasibility_pooling_reference(x, width: float, theta: float) -> float:
 
 
 class SectorPooler:
-    """Precomputed sector layout; pools a full ray scan in a few vectorised numpy calls."""
+    """Precomputed sector layout; pools a full ray scan in a few vectorised numpy calls.
+
+    Target ships (colav choice, ``SensorConfig.moving_pooling = "nearest"``): feasibility
+    pooling answers "how far can I sail in this sector", which is right for static geometry
+    but hides a ship that covers only part of a wide sector — there is always an opening beside
+    it, so the sector reads free (closeness 0) until the ship fills it, seconds before contact.
+    Trained agents then collided with ships from abeam and astern they never saw (measured,
+    docs/sensing.md). A sector that returns a target ship therefore reports
+    ``min(feasibility-pooled distance, nearest target-ship return)``; ``"feasibility"`` keeps
+    the thesis's pooling for every return.
+    """
 
     def __init__(self, n_rays: int, n_sectors: int, gamma_c: float, width: float,
                  max_range: float):
@@ -105,9 +115,20 @@ class SectorPooler:
         self.centre = np.bincount(self.kappa, weights=bearings) / self.sizes
         self._x_open = self.width / self.theta
 
-    def pool(self, distance: np.ndarray) -> np.ndarray:
-        """Feasibility-pooled distance per sector ``(D,)`` [m]."""
+    def pool(self, distance: np.ndarray, moving: np.ndarray | None = None) -> np.ndarray:
+        """Feasibility-pooled distance per sector ``(D,)`` [m].
+
+        With ``moving`` (per-ray mask of target-ship returns) a sector that sees a target ship
+        reports at most that ship's nearest return (see :class:`SectorPooler`).
+        """
         x = distance
+        pooled = self._feasibility(x)
+        if moving is not None and np.any(moving):
+            idx = np.flatnonzero(moving)
+            np.minimum.at(pooled, self.kappa[idx], x[idx])
+        return pooled
+
+    def _feasibility(self, x: np.ndarray) -> np.ndarray:
         pooled = np.maximum.reduceat(x, self.starts)
         # A candidate with d = theta x > W always has an opening (even k = 0 gives d > W), so
         # only nearer ones are tested; the test uses the same product as the oracle.
