@@ -255,7 +255,7 @@ class ColavEnv(gym.Env):
         else:
             a = b = vel = owner = None
         if len(w.polygons):
-            idx = w.polygons.edges_near(o.x, o.y, sc.range)
+            idx = w.polygons.edges_facing(o.x, o.y, w.polygons.edges_near(o.x, o.y, sc.range))
             pa, pb = w.polygons.a[idx], w.polygons.b[idx]
             if a is None:
                 a, b = pa, pb

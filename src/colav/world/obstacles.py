@@ -45,6 +45,16 @@ class StaticCircles:
 class StaticPolygons:
     """Static polygons (land, piers) as edge arrays with an STRtree spatial index over edges.
 
+    Rings are oriented so that land lies to the left of every edge (exterior counter-clockwise,
+    holes clockwise, in the (x, y) plane). An observer in the water is therefore on the right
+    of every edge that faces it; edges facing away (the far side of an island) can never be the
+    first return of a ray and are culled by :meth:`edges_facing`.
+
+    ``edges_near`` caches its STRtree query: it queries a square ``margin`` larger than asked
+    and answers later calls from that superset while it still covers the requested square, so
+    a ship moving 10 m per step queries the tree about once every 25 steps. Callers filter by
+    exact distance anyway (ray casting, collision), so the superset changes no result.
+
     Args:
         polygons: iterable of shapely Polygons/MultiPolygons or ``(n, 2)`` vertex arrays. Each is
             validated: an invalid polygon raises ``ValueError`` naming its index and the reason.
@@ -66,6 +76,7 @@ class StaticPolygons:
         for g in geoms:
             parts = g.geoms if g.geom_type == "MultiPolygon" else [g]
             for part in parts:
+                part = shapely.geometry.polygon.orient(part, sign=1.0)
                 for ring in [part.exterior, *part.interiors]:
                     xy = np.asarray(ring.coords, float)
                     starts.append(xy[:-1])
@@ -86,6 +97,7 @@ class StaticPolygons:
         # shapely STRtrees do not pickle: drop them and rebuild them on unpickling.
         state = self.__dict__.copy()
         state["edge_tree"] = state["poly_tree"] = None
+        state.pop("_cache", None)
         return state
 
     def __setstate__(self, state):
@@ -95,11 +107,38 @@ class StaticPolygons:
         if len(self.geometries):
             self.poly_tree = shapely.STRtree(self.geometries)
 
+    query_margin = 250.0
+    """Extra half-size of the cached edge query [m]."""
+
     def edges_near(self, x: float, y: float, radius: float) -> np.ndarray:
-        """Indices of edges whose bounding box meets the square of half-size ``radius``."""
+        """Indices of (at least) the edges whose bounding box meets the square of half-size
+        ``radius`` around (x, y). May include farther edges (cached superset)."""
         if self.edge_tree is None:
             return np.zeros(0, dtype=np.intp)
-        return self.edge_tree.query(shapely.box(x - radius, y - radius, x + radius, y + radius))
+        c = getattr(self, "_cache", None)
+        if c is not None and abs(x - c[0]) + radius <= c[2] and abs(y - c[1]) + radius <= c[2]:
+            return c[3]
+        half = radius + self.query_margin
+        idx = np.sort(self.edge_tree.query(shapely.box(x - half, y - half, x + half, y + half)))
+        self._cache = (x, y, half, idx)
+        return idx
+
+    def edges_facing(self, x: float, y: float, idx: np.ndarray) -> np.ndarray:
+        """The subset of edge indices ``idx`` whose water side faces the point (x, y)."""
+        a, b = self.a[idx], self.b[idx]
+        cross = (b[:, 0] - a[:, 0]) * (y - a[:, 1]) - (b[:, 1] - a[:, 1]) * (x - a[:, 0])
+        return idx[cross <= 0.0]
+
+    def near_hull(self, x: float, y: float, radius: float) -> bool:
+        """Whether any edge comes within ``radius`` of (x, y) (exact, via the cached query)."""
+        idx = self.edges_near(x, y, radius)
+        if idx.size == 0:
+            return False
+        a, b = self.a[idx], self.b[idx]
+        ex, ey = b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]
+        px, py = x - a[:, 0], y - a[:, 1]
+        w = np.clip((px * ex + py * ey) / np.maximum(ex * ex + ey * ey, 1e-12), 0.0, 1.0)
+        return bool(np.min((px - w * ex) ** 2 + (py - w * ey) ** 2) <= radius * radius)
 
     def intersects(self, polygon: shapely.Geometry) -> bool:
         """Whether ``polygon`` touches any static polygon (uses the polygon index)."""
@@ -157,6 +196,7 @@ class TargetShips:
                     raise ValueError(f"track of ship {k} must be increasing times (m,) and xy (m, 2)")
                 self.tracks[k] = (t, xy)
         self.tracked = np.array([tr is not None for tr in self.tracks], bool)
+        self._index_tracks()
         self.v0 = np.stack([self.speed0 * np.cos(self.course0),
                             self.speed0 * np.sin(self.course0)], axis=-1).reshape(n, 2)
         template = ship_outline(1.0, 1.0)  # (5, 2), scaled per ship below
@@ -174,22 +214,44 @@ class TargetShips:
         z = np.zeros(0)
         return cls(np.zeros((0, 2)), z, z, z, z)
 
+    def _index_tracks(self) -> None:
+        """Concatenate all tracks into one time-sorted table so that ``set_time`` interpolates
+        every tracked ship with one ``searchsorted``: ship r's times are shifted by r * span."""
+        self._tk = np.flatnonzero(self.tracked)
+        if self._tk.size == 0:
+            return
+        trs = [self.tracks[k] for k in self._tk]
+        lo = min(float(tr[0][0]) for tr in trs)
+        hi = max(float(tr[0][-1]) for tr in trs)
+        self._span = (hi - lo) + 1.0
+        self._t_first = np.array([tr[0][0] for tr in trs])
+        self._t_last = np.array([tr[0][-1] for tr in trs])
+        self._offset = np.arange(len(trs)) * self._span - lo
+        self._T = np.concatenate([tr[0] + off for tr, off in zip(trs, self._offset)])
+        self._XY = np.concatenate([tr[1] for tr in trs])
+        sizes = np.array([len(tr[0]) for tr in trs])
+        self._first = np.concatenate([[0], np.cumsum(sizes)[:-1]])
+        self._last_seg = self._first + sizes - 2
+
     def set_time(self, t: float) -> None:
         """Move all ships to simulation time ``t`` [s] (idempotent, no accumulated error)."""
         self.time = t
         self.position = self.p0 + self.v0 * t
         self.velocity = self.v0.copy()
         self.heading = self.course0.copy()
-        for k in np.flatnonzero(self.tracked):
-            times, xy = self.tracks[k]
-            tc = min(max(t, times[0]), times[-1])
-            j = min(int(np.searchsorted(times, tc, side="right")) - 1, len(times) - 2)
-            w = (tc - times[j]) / (times[j + 1] - times[j])
-            seg = xy[j + 1] - xy[j]
-            self.position[k] = xy[j] + w * seg
-            self.heading[k] = math.atan2(seg[1], seg[0])
-            moving = times[0] <= t <= times[-1]
-            self.velocity[k] = seg / (times[j + 1] - times[j]) if moving else 0.0
+        if self._tk.size:
+            tc = np.clip(t, self._t_first, self._t_last)
+            q = tc + self._offset
+            g = np.searchsorted(self._T, q, side="right") - 1
+            g = np.clip(g, self._first, self._last_seg)
+            dt = self._T[g + 1] - self._T[g]
+            seg = self._XY[g + 1] - self._XY[g]
+            w = (q - self._T[g]) / dt
+            k = self._tk
+            self.position[k] = self._XY[g] + w[:, None] * seg
+            self.heading[k] = np.arctan2(seg[:, 1], seg[:, 0])
+            moving = (self._t_first <= t) & (t <= self._t_last)
+            self.velocity[k] = np.where(moving[:, None], seg / dt[:, None], 0.0)
         self._vertices = None
 
     @property

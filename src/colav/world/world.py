@@ -84,7 +84,10 @@ class World:
                 hp = shapely.Polygon(hull)
                 if np.any(shapely.intersects(hp, shapely.polygons(s.vertices[cand]))):
                     return True
-        if len(self.polygons):
+        # Land: the exact polygon test runs only when an edge comes within the hull radius. The
+        # own ship starts in water and moves less than a hull length per step, so it cannot
+        # reach the inside of land without first coming that close to an edge.
+        if len(self.polygons) and self.polygons.near_hull(x, y, self._hull_radius):
             hull = self.own_hull() if hull is None else hull
             if self.polygons.intersects(shapely.Polygon(hull)):
                 return True
