@@ -95,3 +95,27 @@ def write_training_figures(run_dir, out_dir=None, window: int = 100) -> list[Pat
         fig.tight_layout()
         fig.savefig(paths[-1])
     return paths
+
+
+def write_comparison(run_dirs, labels, out_path, window: int = 100) -> Path:
+    """Both approaches in one figure (thesis §4.2.1/§4.3.1/§5.1): rolling collision rate,
+    success rate and progress against training steps."""
+    from matplotlib.figure import Figure
+
+    fig = Figure(figsize=(12, 3.6), dpi=120)
+    axes = fig.subplots(1, 3)
+    for run, label in zip(run_dirs, labels):
+        ep = load_episodes(run)
+        steps = np.cumsum(ep["l"]) / 1e6
+        for ax, key, name in zip(axes, ("collision", "reached_goal", "progress"),
+                                 ("collision rate", "success rate", "progress")):
+            ax.plot(steps, _smooth(np.nan_to_num(ep[key]), window), lw=1.6, label=label)
+            ax.set(xlabel="env steps [millions]", ylabel=f"{name} [-]",
+                   title=f"{name} (trailing mean of {window} episodes)")
+            ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=8)
+    fig.tight_layout()
+    out = Path(out_path)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out)
+    return out
