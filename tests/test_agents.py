@@ -45,3 +45,27 @@ def test_numpy_policy_validates():
     with pytest.raises(FileNotFoundError, match="shipped agents"):
         load_agent("no-such-agent")
     assert isinstance(available_agents(), list)
+
+
+@pytest.mark.parametrize("name", ["qualitative", "risk"])
+def test_shipped_agents_load_and_act_without_torch(name, monkeypatch):
+    import sys
+
+    import gymnasium as gym
+
+    import colav
+
+    monkeypatch.setitem(sys.modules, "torch", None)  # inference must not need torch
+    pol = colav.load_agent(name)
+    assert pol.meta["reward"] == name
+    assert pol.meta["command"].startswith("colav train --reward " + name)
+    assert pol.meta["training"]["steps"] >= 1_000_000
+    env = gym.make("colav/HeadOn-v0")
+    obs, _ = env.reset(seed=0)
+    for _ in range(50):
+        a = pol.act(obs)
+        assert a.shape == (2,) and np.all(np.abs(a) <= 1.0)
+        obs, r, term, trunc, info = env.step(a)
+        if term or trunc:
+            break
+    assert not info["collision"]

@@ -4,9 +4,10 @@ Frame and units: world x north, y east (m); heading clockwise from north (rad); 
 y starboard; bearings positive to starboard; SI units throughout.
 """
 
+from colav.agents import load_agent
 from colav.registration import ENV_IDS, register_envs
 
 __version__ = "0.1.0"
-__all__ = ["ENV_IDS", "register_envs", "__version__"]
+__all__ = ["ENV_IDS", "load_agent", "register_envs", "__version__"]
 
 register_envs()
