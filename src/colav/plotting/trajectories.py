@@ -379,6 +379,9 @@ def plot_overview(record, ax=None, land=None, encounters=None, title: str | None
         ax.set_title(title if title is not None else _title(record))
         credit = credit_line(record, land)
         if credit:
+            import textwrap
+
+            credit = "\n".join(textwrap.wrap(credit, 70))  # stays inside the axes
             ax.text(0.005, 0.005, credit, transform=ax.transAxes, ha="left", va="bottom",
                     fontsize=6.5, color="#333333", zorder=9,
                     bbox={"facecolor": "white", "alpha": 0.75, "edgecolor": "none", "pad": 1})
