@@ -6,11 +6,7 @@ Table 3.5.1 constants), not taken from the implementation.
 
 from __future__ import annotations
 
-import ast
-import dataclasses
-import inspect
 import math
-import re
 import subprocess
 import sys
 
@@ -92,23 +88,8 @@ def hand_transition(scan, psi=0.0, u=5.0, world=None):
     return Transition(own, np.zeros(2), own, nav, scan, None, None, world, False, THETA, 1500.0)
 
 
-def field_docstrings(cls) -> dict[str, str]:
-    body = ast.parse(inspect.getsource(cls)).body[0].body
-    return {n.target.id: m.value.value for n, m in zip(body, body[1:])
-            if isinstance(n, ast.AnnAssign) and isinstance(m, ast.Expr)
-            and isinstance(m.value, ast.Constant) and isinstance(m.value.value, str)}
-
-
-# -- configuration ----------------------------------------------------------------------------
-@pytest.mark.parametrize("cls", [QualitativeConfig, RiskConfig])
-def test_config_fields_documented_and_frozen(cls):
-    docs = field_docstrings(cls)
-    for f in dataclasses.fields(cls):
-        assert f.name in docs, f"{cls.__name__}.{f.name} has no docstring"
-        assert re.search(r"\[[^\]]+\]", docs[f.name]), f"{cls.__name__}.{f.name}: no [unit]"
-        assert "Source" in docs[f.name], f"{cls.__name__}.{f.name}: no source"
-    with pytest.raises(dataclasses.FrozenInstanceError):
-        cls().d_l = 1.0 if cls is RiskConfig else None  # type: ignore[misc]
+# Field docstrings (unit + source) and frozenness of QualitativeConfig / RiskConfig are checked
+# with every other config in tests/test_config.py.
 
 
 def test_table_constants():
