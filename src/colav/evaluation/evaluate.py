@@ -74,17 +74,13 @@ def make_policy(spec: str, env):
         if not path.is_file():
             raise FileNotFoundError(f"agent file not found: {path}")
         try:
-            from stable_baselines3 import PPO
+            import stable_baselines3  # noqa: F401
         except ImportError:
             raise ImportError("loading an SB3 agent needs the train extra: "
                               "pip install 'colav[train]'") from None
-        model = PPO.load(str(path), device="cpu")
+        from colav.evaluation.colreg_harness import SB3Policy
 
-        def act(obs):
-            a, _ = model.predict(obs, deterministic=True)
-            return a
-
-        return act, path.stem
+        return SB3Policy(path), path.stem
     from colav.agents import available_agents, load_agent
 
     if spec in available_agents() or (path / "policy.npz").exists():
