@@ -8,6 +8,13 @@ ENV_IDS = {
         "kwargs": {"scenario": "moving_obstacles"},
         "max_episode_steps": 2000,
     },
+    # Training mixture: the training sea plus randomised encounters (colav.envs.curriculum).
+    "colav/Curriculum-v0": {
+        "entry_point": "colav.envs.colav_env:ColavEnv",
+        "kwargs": {"scenario": "colav.envs.curriculum:CurriculumScenario",
+                   "scenario_options": {}},
+        "max_episode_steps": 2000,
+    },
     # COLREG encounter scenarios (colav.envs.encounters, issue 5).
     **{f"colav/{cls}-v0": {
         "entry_point": "colav.envs.colav_env:ColavEnv",

@@ -19,7 +19,8 @@ def _run(args) -> int:
                           seed=args.seed, total_timesteps=args.steps, n_envs=args.n_envs,
                           vec_env=args.vec_env, checkpoint_freq=args.checkpoint_freq,
                           stop_rule=args.stop_rule, progress_bar=not args.no_progress,
-                          env_kwargs=env_kwargs)
+                          env_kwargs=env_kwargs, init_policy=args.init_policy,
+                          init_log_std=args.init_log_std)
         run = train(cfg, args.out)
     print(f"run directory: {run}")
     print(f"model: {run / 'final_model.zip'}; figures: colav plot training {run}")
@@ -58,5 +59,10 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                         "plateaued (thesis §4.2.1)")
     p.add_argument("--env-kwargs", default=None,
                    help='JSON env overrides, e.g. \'{"traffic": {"n_moving": 5}}\'')
+    p.add_argument("--init-policy", default=None, metavar="AGENT",
+                   help="warm start: copy the actor of a shipped agent (qualitative, risk) or "
+                        "of a directory with policy.npz; the critic starts fresh")
+    p.add_argument("--init-log-std", type=float, default=-1.0,
+                   help="initial log std of the action noise with --init-policy")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=_run)

@@ -55,6 +55,14 @@ class TrainConfig:
     """Show a tqdm progress bar [-]. Source: colav choice."""
     env_kwargs: dict = field(default_factory=dict)
     """Extra gym.make keyword overrides for the env (EnvConfig fields) [-]. Source: colav."""
+    init_policy: str | None = None
+    """Warm start: a shipped agent name or a directory holding ``policy.npz``; the actor MLP
+    and action head start from its weights, the critic from scratch [-]. Source: colav choice
+    (fine-tuning the session-1 agents on the curriculum, docs/agents.md)."""
+    init_log_std: float = -1.0
+    """Initial log standard deviation of the Gaussian actions when ``init_policy`` is set
+    (std 0.37 in units of the [-1, 1] action) [-]. Source: colav choice: SB3's default 0 (std 1)
+    would swamp a trained policy with noise."""
 
 
 def _policy_kwargs(text: str) -> dict:

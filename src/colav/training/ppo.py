@@ -120,6 +120,34 @@ def _learn(model, cb: ColavCallback, total: int, run_dir: Path, reset: bool) -> 
     return final
 
 
+def warm_start(model: PPO, init_policy: str, log_std: float) -> None:
+    """Copy the actor weights of a :class:`colav.agents.NumpyPolicy` into ``model``'s policy.
+
+    ``init_policy`` is a shipped agent name or a directory with ``policy.npz``. The layer
+    shapes must match the model's (``policy_net`` Linear layers, then ``action_net``); the
+    critic keeps its fresh initialisation and ``log_std`` is set to ``log_std``.
+    """
+    import torch.nn as nn
+
+    from colav.agents import load_agent
+
+    agent = load_agent(init_policy)
+    pol = model.policy
+    layers = [m for m in pol.mlp_extractor.policy_net if isinstance(m, nn.Linear)]
+    layers.append(pol.action_net)
+    if len(layers) != len(agent.weights):
+        raise ConfigError(f"init_policy {init_policy!r} has {len(agent.weights)} layers, the "
+                          f"model's actor {len(layers)}")
+    with torch.no_grad():
+        for layer, w, b in zip(layers, agent.weights, agent.biases):
+            if tuple(layer.weight.shape) != w.shape:
+                raise ConfigError(f"init_policy {init_policy!r}: layer shape {w.shape} does not "
+                                  f"match the model's {tuple(layer.weight.shape)}")
+            layer.weight.copy_(torch.as_tensor(w, dtype=layer.weight.dtype))
+            layer.bias.copy_(torch.as_tensor(b, dtype=layer.bias.dtype))
+        pol.log_std.fill_(float(log_std))
+
+
 def train(cfg: TrainConfig, out_dir) -> Path:
     """Train a PPO agent; returns the run directory. Refuses to overwrite an existing run."""
     run_dir = Path(out_dir)
@@ -141,6 +169,8 @@ def train(cfg: TrainConfig, out_dir) -> Path:
     model = PPO(hp.get("policy", "MlpPolicy"), venv, seed=cfg.seed, device="cpu",
                 tensorboard_log=str(run_dir / "tb"), policy_kwargs=policy_kwargs, verbose=0,
                 **kwargs)
+    if cfg.init_policy is not None:
+        warm_start(model, cfg.init_policy, cfg.init_log_std)
     cb = ColavCallback(run_dir, total, cfg.checkpoint_freq, cfg.progress_bar, cfg.stop_rule,
                        cfg.stop_window, cfg.plateau_tol)
     try:

@@ -3,7 +3,7 @@
 # clip, coefficients, network, 8192 samples per update in 32 minibatches of 256, 4 epochs);
 # only the layout of the rollout changes: 16 envs x 512 steps instead of 8 x 1024, so each
 # policy forward pass serves twice as many env steps.
-colav/MovingObstacles-v0:
+colav/MovingObstacles-v0: &fast
   n_envs: 16
   n_timesteps: !!float 2e6
   policy: MlpPolicy
@@ -18,3 +18,5 @@ colav/MovingObstacles-v0:
   clip_range: 0.2
   max_grad_norm: 0.5
   policy_kwargs: "dict(net_arch=dict(pi=[64, 64], vf=[64, 64]), activation_fn=nn.Tanh)"
+# The training mixture (colav.envs.curriculum) uses the same settings.
+colav/Curriculum-v0: *fast

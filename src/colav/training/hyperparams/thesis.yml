@@ -26,3 +26,5 @@ colav/MovingObstacles-v0: &thesis
   clip_range: 0.2
   max_grad_norm: 0.5
   policy_kwargs: "dict(net_arch=dict(pi=[64, 64], vf=[64, 64]), activation_fn=nn.Tanh)"
+# The training mixture (colav.envs.curriculum) uses the same settings.
+colav/Curriculum-v0: *thesis

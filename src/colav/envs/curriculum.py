@@ -1,0 +1,91 @@
+r"""Training mixture: the training sea plus randomised COLREG encounters (``colav/Curriculum-v0``).
+
+Why (issue 8). Agents trained on the thesis training distribution alone
+(:class:`colav.envs.scenarios.MovingObstaclesScenario`, 17 target ships on random courses) meet
+clean single-ship head-on and crossing geometries rarely, and always among other ships. The
+5 M-step agents of session 1 avoided collisions there but picked the passing side almost at
+random in the COLREG suite (qualitative: 26 % / 0 % / 0 % on the thesis criterion). The rewards
+themselves rank the manoeuvres in the thesis' order (scripted policies on the real dynamics,
+docs/agents.md): e.g. crossing from starboard, 35 deg starboard turn -38 vs. 35 deg port turn
+-194 (qualitative return); crossing from port, port turn -273 vs. starboard turn -1775 (risk).
+So the agent must *see* those encounters to learn the ranking. Mixing them into training is
+the standard remedy (curriculum / domain randomisation); the reward designs are unchanged.
+
+Each ``build`` draws one component from the env RNG with probabilities ``weights``:
+
+* ``moving_obstacles`` -- the training sea, unchanged;
+* an encounter name (:data:`colav.envs.encounters.SPECS`) -- that encounter with **wider**
+  randomisation than the test suite, so the test episodes are not training episodes: bearing
+  and course ``U(-variation, +variation)`` (default 15 deg instead of the suite's 5), TS speed
+  ``U(-speed_variation, +speed_variation)`` relative (default 20 %), start range
+  ``U(start_range)`` (default 1500-2500 m) and the whole scene rotated by a uniform path angle.
+
+All randomness comes from the RNG passed to ``build`` (the env's ``reset(seed)``), so the same
+seed gives the same episode. The evaluation harnesses never use this scenario: the training
+distribution is judged on ``colav/MovingObstacles-v0`` and the COLREG suite on its own ids.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from colav.envs.encounters import SPECS, EncounterScenario
+from colav.envs.scenarios import MovingObstaclesScenario
+
+DEFAULT_WEIGHTS = {"moving_obstacles": 0.5, "head_on": 0.15, "crossing_starboard": 0.15,
+                   "crossing_port": 0.15, "overtaking": 0.025, "overtaken": 0.025}
+"""Episode probabilities of the default mixture. Encounter episodes are 3-4 times shorter than
+training-sea episodes, so about 75 % of the env steps are still on the training sea."""
+
+
+class CurriculumScenario:
+    """Mixture of the training sea and randomised encounters (see the module docstring).
+
+    Options (the env's ``scenario_options``): ``weights`` ({component: probability}, normalised;
+    unknown names raise an error listing the valid ones), ``variation`` [deg],
+    ``speed_variation`` [-], ``start_range`` ((low, high) [m], low >= 1500).
+    """
+
+    synthetic_traffic = True
+    map_name = None
+    name = "curriculum"
+
+    def __init__(self, env_config=None, weights: dict | None = None, variation: float = 15.0,
+                 speed_variation: float = 0.2, start_range=(1500.0, 2500.0)):
+        w = dict(DEFAULT_WEIGHTS if weights is None else weights)
+        valid = ["moving_obstacles", *SPECS]
+        bad = sorted(set(w) - set(valid))
+        if bad:
+            raise ValueError(f"unknown curriculum components {bad}; valid: {', '.join(valid)}")
+        p = np.array([float(w[k]) for k in w])
+        if p.size == 0 or not np.all(np.isfinite(p)) or np.any(p < 0) or p.sum() <= 0:
+            raise ValueError("curriculum weights must be non-negative with a positive sum")
+        if not (math.isfinite(variation) and variation >= 0 and speed_variation >= 0):
+            raise ValueError("variation and speed_variation must be non-negative")
+        lo, hi = (float(v) for v in start_range)
+        if not 1500.0 <= lo <= hi:
+            raise ValueError("start_range must be (low, high) with 1500 <= low <= high [m]")
+        self.components = list(w)
+        self.p = p / p.sum()
+        self.variation, self.speed_variation = float(variation), float(speed_variation)
+        self.start_range = (lo, hi)
+        self.sea = MovingObstaclesScenario(env_config)
+        self.last_component = None
+        self.last_params: dict = {}
+
+    def build(self, rng: np.random.Generator, cfg):
+        comp = self.components[int(rng.choice(len(self.components), p=self.p))]
+        self.last_component = comp
+        if comp == "moving_obstacles":
+            self.last_params = {"component": comp}
+            return self.sea.build(rng, cfg)
+        sc = EncounterScenario(cfg, encounter=comp, bearing_variation=self.variation,
+                               course_variation=self.variation,
+                               speed_variation=self.speed_variation,
+                               path_angle=float(rng.uniform(-180.0, 180.0)),
+                               start_range=float(rng.uniform(*self.start_range)))
+        world = sc.build(rng, cfg)
+        self.last_params = {"component": comp, **sc.last_params}
+        return world
