@@ -207,3 +207,31 @@ def test_learns_path_following(tmp_path):
     assert ep["reached_goal"][-k:].mean() >= ep["reached_goal"][:k].mean() + 0.25
     assert ep["l"][-k:].mean() < 0.8 * ep["l"][:k].mean()
     assert ep["r"][-k:].mean() > ep["r"][:k].mean()
+
+
+def test_two_stage_training_is_shipped_with_its_history(tiny, tmp_path, monkeypatch):
+    import colav.training.ship as ship_mod
+    from colav.agents import load_agent
+    from colav.plotting.training_curves import load_episodes
+
+    monkeypatch.setattr(ship_mod, "AGENT_DIR", tmp_path / "agents")
+    run1 = train(cfg_for(tiny, seed=1), tmp_path / "run1")
+    out1 = ship_mod.ship(run1, "a")
+    r1 = np.sort(load_episodes(out1)["r"])
+    stage1_command = load_agent(str(out1)).meta["command"]
+    run2 = train(cfg_for(tiny, seed=2, init_policy=str(out1), init_log_std=0.0),
+                 tmp_path / "run2")
+    r2 = load_episodes(run2)["r"]
+    assert len(r2) > 0
+    out2 = ship_mod.ship(run2, "a")
+    meta = json.loads((out2 / "agent.json").read_text())
+    assert "--init-policy" in meta["command"] and "--init-log-std 0" in meta["command"]
+    assert "--steps 512" in meta["command"]
+    assert [s["command"] for s in meta["previous_stages"]] == [stage1_command]
+    assert (out2 / "monitor" / "stage1.monitor.csv").exists()
+    ep = load_episodes(out2)
+    assert len(ep["r"]) == len(r1) + len(r2)
+    # Stage-1 episodes come first in time, then stage 2's.
+    assert np.all(np.diff(ep["abs_t"]) >= 0)
+    assert np.allclose(np.sort(ep["r"][:len(r1)]), r1)
+    assert np.allclose(np.sort(ep["r"][len(r1):]), np.sort(r2), rtol=1e-5)

@@ -8,6 +8,11 @@ Writes ``src/colav/agents/files/NAME/``:
 * ``monitor/training.monitor.csv`` — the run's episodes (reward, length, collision, goal,
   progress) merged in time order, so ``colav plot training`` and ``colav demo`` can draw the
   training curves without the run directory.
+
+A run warm-started from a shipped agent (``--init-policy NAME``) is a second training stage:
+the earlier stage's command, training record and evaluation go into ``agent.json`` under
+``previous_stages`` and its episodes stay in the monitor folder (``stage<k>.monitor.csv``,
+shifted in time so that the stages follow each other), so the curves show the whole history.
 """
 
 from __future__ import annotations
@@ -23,6 +28,34 @@ from colav.training.export import export_model
 KEEP = ("r", "l", "t", "collision", "reached_goal", "progress")
 
 
+def _previous_stages(init_policy: str | None, out: Path) -> tuple[list[dict], float]:
+    """Earlier stages of a warm-started run: ``([{"meta", "csv"}, ...], time offset [s])``.
+
+    Read before the export overwrites ``out`` (a stage-2 agent usually replaces its stage 1).
+    """
+    if not init_policy:
+        return [], 0.0
+    src = Path(init_policy) if (Path(init_policy) / "agent.json").exists() \
+        else AGENT_DIR / init_policy
+    if not (src / "agent.json").exists():
+        return [], 0.0
+    meta = json.loads((src / "agent.json").read_text())
+    stages = [{"meta": m, "csv": None} for m in meta.pop("previous_stages", [])]
+    stages.append({"meta": {k: meta[k] for k in ("name", "reward", "env_id", "command",
+                                                 "training", "colav_version", "git_commit",
+                                                 "evaluation") if k in meta}, "csv": None})
+    files = sorted((src / "monitor").glob("stage*.monitor.csv")) + \
+        [src / "monitor" / "training.monitor.csv"]
+    files = [f for f in files if f.exists()]
+    for st, f in zip(stages, files):
+        st["csv"] = f.read_text(encoding="utf-8")
+    stages = [st for st in stages if st["csv"] is not None]
+    if not stages:
+        return [], 0.0
+    ep = load_episodes(src)
+    return stages, float(ep["abs_t"].max()) + 1.0
+
+
 def ship(run_dir, name: str, model: str | None = None, results: str | None = None) -> Path:
     run = Path(run_dir)
     full = json.loads((run / "config.json").read_text())
@@ -32,8 +65,14 @@ def ship(run_dir, name: str, model: str | None = None, results: str | None = Non
     from stable_baselines3 import PPO
 
     steps = int(PPO.load(model_path, device="cpu").num_timesteps)
-    command = (f"colav train --reward {tr['reward']} --out runs/{name} --seed {tr['seed']} "
-               f"--steps {tr['total_timesteps']} --hyperparams {Path(tr['hyperparams']).stem}")
+    # The learning rate is constant, so the checkpoint at `steps` of a longer run is the final
+    # model of a run with --steps = steps (same seed, same vec-env layout).
+    command = f"colav train --reward {tr['reward']} --out runs/{name} --seed {tr['seed']} "
+    if tr["env_id"] != "colav/MovingObstacles-v0":
+        command += f"--env {tr['env_id']} "
+    if tr.get("init_policy"):
+        command += f"--init-policy {tr['init_policy']} --init-log-std {tr['init_log_std']:g} "
+    command += f"--steps {steps} --hyperparams {Path(tr['hyperparams']).stem}"
     meta = {
         "name": name, "reward": tr["reward"], "env_id": tr["env_id"], "command": command,
         "model_file": model_path.name,
@@ -47,13 +86,21 @@ def ship(run_dir, name: str, model: str | None = None, results: str | None = Non
     if results:
         meta["evaluation"] = json.loads(Path(results).read_text())
     out = AGENT_DIR / name
+    stages, t0 = _previous_stages(tr.get("init_policy"), out)
+    if stages:
+        meta["previous_stages"] = [s["meta"] for s in stages]
     export_model(model_path, out, meta)
     ep = load_episodes(run)
-    (out / "monitor").mkdir(parents=True, exist_ok=True)
-    with open(out / "monitor" / "training.monitor.csv", "w", encoding="utf-8") as fh:
-        fh.write('#{"t_start": 0.0, "env_id": "%s", "note": "merged from all ranks"}\n'
-                 % tr["env_id"])
+    mon = out / "monitor"
+    mon.mkdir(parents=True, exist_ok=True)
+    for k, st in enumerate(stages, 1):
+        (mon / f"stage{k}.monitor.csv").write_text(st["csv"], encoding="utf-8")
+    with open(mon / "training.monitor.csv", "w", encoding="utf-8") as fh:
+        fh.write('#{"t_start": %.6g, "env_id": "%s", "note": "merged from all ranks"}\n'
+                 % (t0, tr["env_id"]))
         fh.write(",".join(KEEP) + "\n")
+        if "abs_t" not in ep:  # no episode finished
+            return out
         t = ep["abs_t"] - ep["abs_t"].min()
         for i in range(len(ep["r"])):
             vals = [ep["r"][i], ep["l"][i], t[i]] + [ep.get(k, [0] * len(t))[i]
