@@ -34,10 +34,14 @@ import numpy as np
 from colav.envs.encounters import SPECS, EncounterScenario
 from colav.envs.scenarios import MovingObstaclesScenario
 
-DEFAULT_WEIGHTS = {"moving_obstacles": 0.5, "head_on": 0.15, "crossing_starboard": 0.15,
-                   "crossing_port": 0.15, "overtaking": 0.025, "overtaken": 0.025}
+DEFAULT_WEIGHTS = {"moving_obstacles": 0.35, "head_on": 0.15, "crossing_starboard": 0.25,
+                   "crossing_port": 0.25}
 """Episode probabilities of the default mixture. Encounter episodes are 3-4 times shorter than
-training-sea episodes, so about 75 % of the env steps are still on the training sea."""
+training-sea episodes, so about 65 % of the env steps are still on the training sea. Crossings
+get the largest share: a first mixture (0.5 sea, 0.15 per head-on / crossing, 0.025 per
+overtaking case) fixed head-on passing for the qualitative agent within 1 M steps but left
+both crossings at 0 % after 2.5 M. The overtaking cases are left out: both session-1 agents
+already pass them."""
 
 
 class CurriculumScenario:
