@@ -117,3 +117,13 @@ def test_mirrored_scene_gives_mirrored_verdicts(scenario):
         assert m.thesis_pass and m.violations["stand_on_port_turn"]
     r = judge_episode(mirror_record(rec))[0]
     assert r.situation == m.situation and math.isclose(r.clearance, m.clearance, rel_tol=1e-4)
+
+
+@pytest.mark.parametrize("seed", SEEDS)
+def test_slowing_down_lets_a_crossing_target_pass_ahead(seed):
+    rec, v = run("crossing_starboard", "slow_down", seed)
+    assert v.crossed == "astern" and v.thesis_pass and not v.violations["collision"]
+    assert v.speed_reduction > 0.5 and abs(v.course_change) < 10
+    # It thrust zero during the avoid phase and full thrust before and after.
+    thrust = rec.actions[:, 0]
+    assert thrust[0] == 1.0 and thrust.min() == 0.0 and thrust[-1] == 1.0

@@ -17,7 +17,8 @@ read the range of the target ships like an AIS/radar plot, through this small in
 :class:`TurnAndReturn` follows the path until a target is within ``trigger`` metres, then holds
 the path heading + ``turn_deg`` (positive = starboard) until the range has grown
 ``open_margin`` metres beyond its minimum (the target is passing clear), then returns to the
-path with LOS.
+path with LOS. ``avoid_thrust`` (default: ``thrust``) is the surge command during that avoid
+phase, so ``turn_deg=0, avoid_thrust=0`` is a pure speed reduction (rule 8(e), 17(a)(ii)).
 """
 
 from __future__ import annotations
@@ -30,8 +31,9 @@ import numpy as np
 class TurnAndReturn:
     def __init__(self, turn_deg: float = 35.0, trigger: float = 1450.0, open_margin: float = 50.0,
                  gain: float = 3.0, thrust: float = 1.0, sensor_range: float = 1500.0,
-                 name: str | None = None):
+                 name: str | None = None, avoid_thrust: float | None = None):
         self.turn = math.radians(turn_deg)
+        self.avoid_thrust = float(thrust if avoid_thrust is None else avoid_thrust)
         self.trigger, self.open_margin = float(trigger), float(open_margin)
         self.gain, self.thrust, self.sensor_range = float(gain), float(thrust), float(sensor_range)
         self.name = name or f"turn{turn_deg:+g}@{trigger:g}m"
@@ -56,7 +58,8 @@ class TurnAndReturn:
 
     def act(self, obs) -> np.ndarray:
         d = self.sensed_distance(obs)
-        if self.phase == "path" and d <= self.trigger and self.turn != 0.0:
+        manoeuvre = self.turn != 0.0 or self.avoid_thrust != self.thrust
+        if self.phase == "path" and d <= self.trigger and manoeuvre:
             self.phase = "avoid"
         if self.phase == "avoid":
             self.d_min = min(self.d_min, d)
@@ -64,9 +67,11 @@ class TurnAndReturn:
                 self.phase = "return"
         if self.phase == "avoid":
             err = float(obs[5]) * math.pi + self.turn
+            thrust = self.avoid_thrust
         else:
             err = float(obs[4]) * math.pi
-        return np.array([self.thrust, min(max(self.gain * err, -1.0), 1.0)], np.float32)
+            thrust = self.thrust
+        return np.array([thrust, min(max(self.gain * err, -1.0), 1.0)], np.float32)
 
     __call__ = act
 
@@ -78,6 +83,7 @@ SCRIPTED_POLICIES = {
     "cross_ahead": dict(turn_deg=-20.0, trigger=1450.0),
     "late_small_turn": dict(turn_deg=10.0, trigger=400.0),
     "stand_on_late_starboard": dict(turn_deg=60.0, trigger=300.0),
+    "slow_down": dict(turn_deg=0.0, trigger=1450.0, avoid_thrust=0.0),
 }
 """Named scripted policies (keyword arguments of :class:`TurnAndReturn`):
 
@@ -88,7 +94,9 @@ SCRIPTED_POLICIES = {
 * ``port_early`` -- the same turn to port;
 * ``cross_ahead`` -- 20 deg to port early: passes ahead of a target crossing from starboard;
 * ``late_small_turn`` -- 10 deg to starboard at 400 m (late and not readily apparent);
-* ``stand_on_late_starboard`` -- stand on, then 60 deg to starboard at 300 m (rule 17(b)).
+* ``stand_on_late_starboard`` -- stand on, then 60 deg to starboard at 300 m (rule 17(b));
+* ``slow_down`` -- keep the course but cut the thrust when the target is sensed within 1450 m,
+  until the range opens, then resume (lets a crossing target pass ahead).
 """
 
 
