@@ -102,6 +102,15 @@ def test_warm_start_copies_the_actor(tmp_path):
     assert np.max(np.abs(after - agent.act(obs))) < 1e-5
     assert np.allclose(model.policy.log_std.detach().numpy(), -1.5)
 
+    warm_start(model, "qualitative", -1.0, thrust_scale=0.25)
+    scaled, _ = model.predict(obs, deterministic=True)
+    raw = obs.astype(np.float64)
+    for w, b in zip(agent.weights[:-1], agent.biases[:-1]):
+        raw = np.tanh(raw @ w.T + b)
+    raw = raw @ agent.weights[-1].T + agent.biases[-1]
+    assert np.allclose(scaled[:, 0], np.clip(0.25 * raw[:, 0], -1, 1), atol=1e-5)
+    assert np.allclose(scaled[:, 1], np.clip(raw[:, 1], -1, 1), atol=1e-5)
+
     small = PPO("MlpPolicy", env, seed=0, device="cpu",
                 policy_kwargs={"net_arch": {"pi": [32, 32], "vf": [32, 32]}})
     with pytest.raises(ConfigError, match="shape"):

@@ -20,7 +20,8 @@ def _run(args) -> int:
                           vec_env=args.vec_env, checkpoint_freq=args.checkpoint_freq,
                           stop_rule=args.stop_rule, progress_bar=not args.no_progress,
                           env_kwargs=env_kwargs, init_policy=args.init_policy,
-                          init_log_std=args.init_log_std)
+                          init_log_std=args.init_log_std,
+                          init_thrust_scale=args.init_thrust_scale)
         run = train(cfg, args.out)
     print(f"run directory: {run}")
     print(f"model: {run / 'final_model.zip'}; figures: colav plot training {run}")
@@ -64,5 +65,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                         "of a directory with policy.npz; the critic starts fresh")
     p.add_argument("--init-log-std", type=float, default=-1.0,
                    help="initial log std of the action noise with --init-policy")
+    p.add_argument("--init-thrust-scale", type=float, default=1.0,
+                   help="with --init-policy: scale the actor's raw thrust output (brings a "
+                        "saturated full-thrust policy back within reach of exploration)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=_run)

@@ -63,6 +63,14 @@ class TrainConfig:
     """Initial log standard deviation of the Gaussian actions when ``init_policy`` is set
     (std 0.37 in units of the [-1, 1] action) [-]. Source: colav choice: SB3's default 0 (std 1)
     would swamp a trained policy with noise."""
+    init_thrust_scale: float = 1.0
+    """With ``init_policy``: multiply the warm-started actor's surge-thrust output (weights and
+    bias of row 0 of the action head) by this factor [-]. Source: colav choice. PPO's
+    Gaussian mean is not squashed, so a trained agent's raw thrust drifts far above the
+    action limit 1 (median 4.4 / 3.4 for the session-1 qualitative / risk agents); the
+    clipped action is then always full thrust and no exploration noise ever slows the ship.
+    Scaling the row back towards 1 keeps the full-thrust behaviour but makes slowing down
+    reachable again (docs/agents.md)."""
 
 
 def _policy_kwargs(text: str) -> dict:

@@ -120,12 +120,14 @@ def _learn(model, cb: ColavCallback, total: int, run_dir: Path, reset: bool) -> 
     return final
 
 
-def warm_start(model: PPO, init_policy: str, log_std: float) -> None:
+def warm_start(model: PPO, init_policy: str, log_std: float,
+               thrust_scale: float = 1.0) -> None:
     """Copy the actor weights of a :class:`colav.agents.NumpyPolicy` into ``model``'s policy.
 
     ``init_policy`` is a shipped agent name or a directory with ``policy.npz``. The layer
     shapes must match the model's (``policy_net`` Linear layers, then ``action_net``); the
-    critic keeps its fresh initialisation and ``log_std`` is set to ``log_std``.
+    critic keeps its fresh initialisation and ``log_std`` is set to ``log_std``. The thrust
+    output (row 0 of the action head) is multiplied by ``thrust_scale``.
     """
     import torch.nn as nn
 
@@ -145,6 +147,8 @@ def warm_start(model: PPO, init_policy: str, log_std: float) -> None:
                                   f"match the model's {tuple(layer.weight.shape)}")
             layer.weight.copy_(torch.as_tensor(w, dtype=layer.weight.dtype))
             layer.bias.copy_(torch.as_tensor(b, dtype=layer.bias.dtype))
+        pol.action_net.weight[0].mul_(float(thrust_scale))
+        pol.action_net.bias[0].mul_(float(thrust_scale))
         pol.log_std.fill_(float(log_std))
 
 
@@ -170,7 +174,7 @@ def train(cfg: TrainConfig, out_dir) -> Path:
                 tensorboard_log=str(run_dir / "tb"), policy_kwargs=policy_kwargs, verbose=0,
                 **kwargs)
     if cfg.init_policy is not None:
-        warm_start(model, cfg.init_policy, cfg.init_log_std)
+        warm_start(model, cfg.init_policy, cfg.init_log_std, cfg.init_thrust_scale)
     cb = ColavCallback(run_dir, total, cfg.checkpoint_freq, cfg.progress_bar, cfg.stop_rule,
                        cfg.stop_window, cfg.plateau_tol)
     try:

@@ -72,6 +72,8 @@ def ship(run_dir, name: str, model: str | None = None, results: str | None = Non
         command += f"--env {tr['env_id']} "
     if tr.get("init_policy"):
         command += f"--init-policy {tr['init_policy']} --init-log-std {tr['init_log_std']:g} "
+        if tr.get("init_thrust_scale", 1.0) != 1.0:
+            command += f"--init-thrust-scale {tr['init_thrust_scale']:g} "
     command += f"--steps {steps} --hyperparams {Path(tr['hyperparams']).stem}"
     meta = {
         "name": name, "reward": tr["reward"], "env_id": tr["env_id"], "command": command,
