@@ -51,3 +51,17 @@ def test_unknown_policy_and_scenario():
         make_policy("/tmp/does-not-exist.zip", None)
     with pytest.raises(ValueError, match="unknown scenario"):
         evaluate("los", "atlantis", episodes=1)
+
+
+def test_policy_object_gives_the_same_episodes_as_its_name():
+    from colav.policies import LOSPolicy
+
+    a = evaluate("los", "colav/MovingObstacles-v0", episodes=2, seed=5, out_dir=None,
+                 figures=False, max_steps=120)
+    b = evaluate(LOSPolicy(), "colav/MovingObstacles-v0", episodes=2, seed=5, out_dir=None,
+                 figures=False, max_steps=120)
+    keys = ("success", "collision", "progress", "mean_abs_cte")
+    assert [[r[k] for k in keys] for r in a["rows"]] == [[r[k] for k in keys] for r in b["rows"]]
+    assert b["policy"] == "LOSPolicy"
+    with pytest.raises(TypeError):
+        make_policy(42, None)

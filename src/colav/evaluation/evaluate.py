@@ -61,8 +61,14 @@ class PathLOSPolicy:
     __call__ = act
 
 
-def make_policy(spec: str, env):
-    """A policy from a scripted name or an SB3 ``.zip`` path; returns ``(policy, name)``."""
+def make_policy(spec, env):
+    """A policy from a scripted name, a shipped agent, an SB3 ``.zip`` path or an object with
+    ``act(obs)``; returns ``(policy, name)``."""
+    if not isinstance(spec, str | Path):
+        if not (hasattr(spec, "act") or callable(spec)):
+            raise TypeError("policy must be a name, a path or an object with act(obs)")
+        return spec, getattr(spec, "name", type(spec).__name__)
+    spec = str(spec)
     if spec == "los":
         from colav.policies import LOSPolicy
 
