@@ -40,3 +40,13 @@ def test_bad_arguments():
         manoeuvre_returns(scenarios=("head_onn",), episodes=1)
     with pytest.raises(ValueError):
         manoeuvre_returns(episodes=0)
+
+
+def test_reward_options_and_agent_policies():
+    kw = dict(rewards=("qualitative",), scenarios=("head_on",), episodes=1, seed=0)
+    base = manoeuvre_returns(policies=("late_small_turn", "qualitative"), **kw)
+    assert [r["policy"] for r in base] == ["late_small_turn", "qualitative"]
+    # A late, small turn passes close: a 10x larger dynamic-penalty scale must cost more.
+    harsh = manoeuvre_returns(policies=("late_small_turn",),
+                              reward_options={"qualitative": {"alpha_x": 750.0}}, **kw)
+    assert harsh[0]["return_mean"] < base[0]["return_mean"] - 1.0

@@ -6,12 +6,16 @@ import argparse
 
 
 def _run(args) -> int:
+    import json
+
     from colav.evaluation.landscape import manoeuvre_returns, markdown, write
 
     rows = manoeuvre_returns(rewards=args.rewards.split(","),
                              scenarios=args.scenarios.split(","),
                              policies=args.policies.split(","), episodes=args.episodes,
-                             seed=args.seed)
+                             seed=args.seed,
+                             reward_options=json.loads(args.reward_options)
+                             if args.reward_options else None)
     print(markdown(rows))
     if args.out:
         for path in write(rows, args.out).values():
@@ -34,7 +38,10 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--scenarios", default=",".join(DEFAULT_SCENARIOS),
                    help="comma list of encounters")
     p.add_argument("--policies", default=",".join(DEFAULT_POLICIES),
-                   help="comma list of scripted manoeuvres (colav.colregs.scripted)")
+                   help="comma list of scripted manoeuvres (colav.colregs.scripted), shipped "
+                        "agents or SB3 .zip paths")
+    p.add_argument("--reward-options", default=None,
+                   help='JSON reward constants, e.g. \'{"qualitative": {"gamma_x_stbd": 0.005}}\'')
     p.add_argument("--episodes", type=int, default=5, help="episodes per manoeuvre")
     p.add_argument("--seed", type=int, default=0, help="seed of the first episode")
     p.add_argument("--out", default=None, help="directory for landscape.md / landscape.csv")

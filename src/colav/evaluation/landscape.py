@@ -10,7 +10,10 @@ non-compliant manoeuvre earns more, the reward itself teaches it.
 
 ``colav reward-landscape`` prints the table (and writes ``landscape.md`` / ``landscape.csv``
 with ``--out``). Episodes use seeds ``seed, seed + 1, ...`` with the suite's +-5 deg
-variation.
+variation. A policy may also be a shipped agent or an SB3 ``.zip`` (anything
+:func:`colav.evaluation.colreg_harness.resolve_policy` takes), to put a trained agent's return
+next to the scripted ones; ``reward_options`` (the env's ``reward_options``, e.g.
+``{"qualitative": {"gamma_x_stbd": 0.005}}``) tries other reward constants.
 """
 
 from __future__ import annotations
@@ -25,7 +28,8 @@ DEFAULT_SCENARIOS = ("head_on", "crossing_starboard", "crossing_port")
 
 
 def manoeuvre_returns(rewards=("qualitative", "risk"), scenarios=DEFAULT_SCENARIOS,
-                      policies=DEFAULT_POLICIES, episodes: int = 5, seed: int = 0) -> list[dict]:
+                      policies=DEFAULT_POLICIES, episodes: int = 5, seed: int = 0,
+                      reward_options: dict | None = None) -> list[dict]:
     """One row per (reward, scenario, policy): mean / std return, thesis criterion, collisions.
 
     Every reward sees the same episodes (same seeds, same scripted actions), so the returns of
@@ -35,8 +39,9 @@ def manoeuvre_returns(rewards=("qualitative", "risk"), scenarios=DEFAULT_SCENARI
 
     import colav  # noqa: F401  (registers the env ids)
     from colav.colregs.judge import judge_episode
-    from colav.colregs.scripted import make_scripted
+    from colav.colregs.scripted import SCRIPTED_POLICIES, make_scripted
     from colav.envs.encounters import ENV_IDS
+    from colav.evaluation.colreg_harness import resolve_policy
     from colav.evaluation.rollout import record_episode
 
     if episodes < 1:
@@ -46,17 +51,20 @@ def manoeuvre_returns(rewards=("qualitative", "risk"), scenarios=DEFAULT_SCENARI
         for sc in scenarios:
             if sc not in ENV_IDS:
                 raise ValueError(f"unknown scenario {sc!r}; valid: {', '.join(ENV_IDS)}")
-            env = gym.make(ENV_IDS[sc], reward=reward)
-            for name in policies:
+            env = gym.make(ENV_IDS[sc], reward=reward, reward_options=reward_options)
+            for spec in policies:
+                shared, name = (None, spec) if spec in SCRIPTED_POLICIES else \
+                    resolve_policy(spec)
                 ret, passed, coll = [], [], []
                 for ep in range(episodes):
-                    pol = make_scripted(name)
-                    pol.reset(env)
+                    pol = make_scripted(name) if shared is None else shared
+                    if hasattr(pol, "reset"):
+                        pol.reset(env)
                     rec = record_episode(env, pol, seed=seed + ep, policy_name=name)
                     ret.append(float(np.sum(rec.rewards)))
                     passed.append(judge_episode(rec)[0].thesis_pass)
                     coll.append(bool(rec.outcome["collision"]))
-                rows.append({"reward": reward, "scenario": sc, "policy": name,
+                rows.append({"reward": reward, "scenario": sc, "policy": str(spec),
                              "episodes": episodes, "return_mean": float(np.mean(ret)),
                              "return_std": float(np.std(ret)),
                              "thesis_success": float(np.mean(passed)),
