@@ -119,3 +119,70 @@ def write_comparison(run_dirs, labels, out_path, window: int = 100) -> Path:
     out.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(out)
     return out
+
+
+def seed_curves(run_dirs, grid, window: int = 100, max_steps: float | None = None) -> dict:
+    """Trailing-mean curves of several seeds of one approach on a common step grid.
+
+    For every run the trailing mean over ``window`` episodes of collision, success
+    (``reached_goal``) and progress is taken at the end of each episode (x = cumulative env
+    steps) and linearly interpolated onto ``grid`` [steps]; grid points beyond a run's last
+    episode are NaN. ``max_steps`` drops the episodes ending after that many steps, so runs of
+    different length compare over the same budget. Returns ``{key: (n_runs, len(grid))}`` plus
+    ``"to_half"``: per run, the env steps at which the success curve first reaches 0.5 (NaN if
+    never), a convergence-speed measure.
+    """
+    grid = np.asarray(grid, float)
+    out = {k: [] for k in ("collision", "reached_goal", "progress")}
+    to_half = []
+    for run in run_dirs:
+        ep = load_episodes(run)
+        steps = np.cumsum(ep["l"])
+        keep = steps <= max_steps if max_steps is not None else np.ones(len(steps), bool)
+        steps = steps[keep]
+        for k in out:
+            y = _smooth(np.nan_to_num(ep[k][keep]), window)
+            v = np.interp(grid, steps, y) if len(steps) else np.full(len(grid), np.nan)
+            v[grid > (steps[-1] if len(steps) else -1)] = np.nan
+            out[k].append(v)
+        ys = _smooth(np.nan_to_num(ep["reached_goal"][keep]), window)
+        hit = np.flatnonzero(ys >= 0.5)
+        to_half.append(float(steps[hit[0]]) if hit.size else np.nan)
+    res = {k: np.array(v) for k, v in out.items()}
+    res["to_half"] = np.array(to_half)
+    return res
+
+
+def write_seed_comparison(groups: dict, out_path, window: int = 100,
+                          max_steps: float | None = None, n_grid: int = 200) -> Path:
+    """Approaches x seeds (thesis §4.2.1/§4.3.1/§5.1 with spread): mean over seeds (line) and
+    min-max over seeds (band) of the rolling collision rate, success rate and progress.
+
+    ``groups`` maps a label to a list of run directories (one per seed).
+    """
+    from matplotlib.figure import Figure
+
+    ends = [np.sum(load_episodes(r)["l"]) for runs in groups.values() for r in runs]
+    top = min(max(ends), max_steps) if max_steps is not None else max(ends)
+    grid = np.linspace(0.0, top, n_grid)
+    fig = Figure(figsize=(12, 3.6), dpi=120)
+    axes = fig.subplots(1, 3)
+    for label, runs in groups.items():
+        c = seed_curves(runs, grid, window, max_steps)
+        for ax, key, name in zip(axes, ("collision", "reached_goal", "progress"),
+                                 ("collision rate", "success rate", "progress")):
+            y = c[key]
+            ok = np.all(np.isfinite(y), axis=0)
+            line, = ax.plot(grid[ok] / 1e6, np.mean(y[:, ok], 0), lw=1.6,
+                            label=f"{label} ({len(runs)} seeds)")
+            ax.fill_between(grid[ok] / 1e6, np.min(y[:, ok], 0), np.max(y[:, ok], 0),
+                            color=line.get_color(), alpha=0.2, lw=0)
+            ax.set(xlabel="env steps [millions]", ylabel=f"{name} [-]",
+                   title=f"{name} (trailing {window} episodes)")
+            ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=8)
+    fig.tight_layout()
+    out = Path(out_path)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(out)
+    return out
