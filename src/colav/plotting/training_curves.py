@@ -99,26 +99,9 @@ def write_training_figures(run_dir, out_dir=None, window: int = 100) -> list[Pat
 
 def write_comparison(run_dirs, labels, out_path, window: int = 100) -> Path:
     """Both approaches in one figure (thesis §4.2.1/§4.3.1/§5.1): rolling collision rate,
-    success rate and progress against training steps."""
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=(12, 3.6), dpi=120)
-    axes = fig.subplots(1, 3)
-    for run, label in zip(run_dirs, labels):
-        ep = load_episodes(run)
-        steps = np.cumsum(ep["l"]) / 1e6
-        for ax, key, name in zip(axes, ("collision", "reached_goal", "progress"),
-                                 ("collision rate", "success rate", "progress")):
-            ax.plot(steps, _smooth(np.nan_to_num(ep[key]), window), lw=1.6, label=label)
-            ax.set(xlabel="env steps [millions]", ylabel=f"{name} [-]",
-                   title=f"{name} (trailing mean of {window} episodes)")
-            ax.grid(alpha=0.3)
-    axes[0].legend(fontsize=8)
-    fig.tight_layout()
-    out = Path(out_path)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(out)
-    return out
+    success rate and progress against training steps, one run per label."""
+    return write_seed_comparison({lb: [r] for r, lb in zip(run_dirs, labels)}, out_path,
+                                 window)
 
 
 def seed_curves(run_dirs, grid, window: int = 100, max_steps: float | None = None) -> dict:
@@ -174,7 +157,7 @@ def write_seed_comparison(groups: dict, out_path, window: int = 100,
             y = c[key]
             ok = np.all(np.isfinite(y), axis=0)
             line, = ax.plot(grid[ok] / 1e6, np.mean(y[:, ok], 0), lw=1.6,
-                            label=f"{label} ({len(runs)} seeds)")
+                            label=f"{label} ({len(runs)} seed{'s' if len(runs) > 1 else ''})")
             ax.fill_between(grid[ok] / 1e6, np.min(y[:, ok], 0), np.max(y[:, ok], 0),
                             color=line.get_color(), alpha=0.2, lw=0)
             ax.set(xlabel="env steps [millions]", ylabel=f"{name} [-]",
