@@ -4,12 +4,12 @@ Why (issue 8). Agents trained on the thesis training distribution alone
 (:class:`colav.envs.scenarios.MovingObstaclesScenario`, 17 target ships on random courses) meet
 clean single-ship head-on and crossing geometries rarely, and always among other ships. The
 5 M-step agents of session 1 avoided collisions there but picked the passing side almost at
-random in the COLREG suite (qualitative: 26 % / 0 % / 0 % on the thesis criterion). The rewards
-themselves rank the manoeuvres in the thesis' order (scripted policies on the real dynamics,
-docs/agents.md): e.g. crossing from starboard, 35 deg starboard turn -38 vs. 35 deg port turn
--194 (qualitative return); crossing from port, port turn -273 vs. starboard turn -1775 (risk).
-So the agent must *see* those encounters to learn the ranking. Mixing them into training is
-the standard remedy (curriculum / domain randomisation); the reward designs are unchanged.
+random in the COLREG suite (qualitative: 26 % / 0 % / 0 % on the thesis criterion). The
+rewards rank several of the manoeuvres in the thesis' order (``colav reward-landscape``,
+docs/agents.md): e.g. crossing from starboard, 35 deg starboard turn -35 vs. 35 deg port turn
+-196 (qualitative return); crossing from port, port turn -284 vs. starboard turn -1022 (risk).
+The mixture lets the agent meet those encounters often; the reward designs are unchanged.
+(Measured outcome: it did not make the session-1 agents compliant, see docs/agents.md.)
 
 Each ``build`` draws one component from the env RNG with probabilities ``weights``:
 
