@@ -1,6 +1,5 @@
 """Real-coastline scenarios and the Göteborg replay: paths, traffic, spaces, speed, feasibility."""
 
-import time
 
 import gymnasium as gym
 import numpy as np
@@ -101,7 +100,8 @@ def test_same_spaces_as_training_env(env_id):
 
 
 @pytest.mark.parametrize("env_id", IDS[:3])
-def test_reset_reuses_cached_geometry_and_is_fast(env_id, monkeypatch):
+def test_reset_reuses_cached_geometry(env_id, monkeypatch):
+    # Reset speed itself is measured by benchmarks/coastal_throughput.py, not asserted here.
     env = gym.make(env_id)
     env.reset(seed=0)
     poly = env.unwrapped.world.polygons
@@ -110,12 +110,9 @@ def test_reset_reuses_cached_geometry_and_is_fast(env_id, monkeypatch):
         raise AssertionError("reset re-parsed a data file")
 
     monkeypatch.setattr(np, "load", no_parse)
-    t = time.perf_counter()
     for s in range(10):
         env.reset(seed=s)
-    dt = (time.perf_counter() - t) / 10
     assert env.unwrapped.world.polygons is poly
-    assert dt < 0.02, f"reset {dt * 1e3:.1f} ms"
 
 
 def test_los_path_follower_completes_froan_without_traffic():

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from colav.colregs.cpa import (
@@ -21,10 +21,12 @@ vel = st.floats(-20, 20, allow_nan=False)
 
 @settings(max_examples=200, deadline=None)
 @given(coord, coord, vel, vel)
+@example(0.0, 1.0, 0.0, -1e-5)  # slow head-on closing: TCPA = 1e5 s (found by CI)
 def test_cpa_matches_brute_force_sampling(px, py, vx, vy):
     p, v = np.array([px, py]), np.array([vx, vy])
     tcpa, dcpa = cpa(p, v)
-    horizon = 2.0 * (np.hypot(px, py) / max(np.hypot(vx, vy), 1e-3)) + 10.0
+    # The sampled window must reach past the TCPA, however slow the relative motion.
+    horizon = 2.0 * (np.hypot(px, py) / max(np.hypot(vx, vy), 1e-9)) + 10.0
     ts = np.linspace(0.0, horizon, 200001)
     d = np.hypot(px + vx * ts, py + vy * ts)
     k = int(np.argmin(d))
