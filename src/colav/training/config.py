@@ -69,8 +69,8 @@ class TrainConfig:
     Gaussian mean is not squashed, so a trained agent's raw thrust drifts far above the
     action limit 1 (median 4.4 / 3.4 for the session-1 qualitative / risk agents); the
     clipped action is then always full thrust and no exploration noise ever slows the ship.
-    Scaling the row back towards 1 keeps the full-thrust behaviour but makes slowing down
-    reachable again (docs/agents.md)."""
+    Scaling the row back towards 1 keeps the full-thrust behaviour but lets the noise reach
+    lower thrust again (docs/agents.md: not enough by itself to learn slowing down)."""
 
 
 def _policy_kwargs(text: str) -> dict:
