@@ -235,3 +235,14 @@ def test_two_stage_training_is_shipped_with_its_history(tiny, tmp_path, monkeypa
     assert np.all(np.diff(ep["abs_t"]) >= 0)
     assert np.allclose(np.sort(ep["r"][:len(r1)]), r1)
     assert np.allclose(np.sort(ep["r"][len(r1):]), np.sort(r2), rtol=1e-5)
+
+
+def test_gsde_hyperparameters_reach_ppo(tmp_path):
+    p = tmp_path / "sde.yml"
+    p.write_text(TINY_YAML.replace("  n_epochs: 2\n",
+                                   "  n_epochs: 2\n  use_sde: true\n  sde_sample_freq: 8\n"))
+    run = train(cfg_for(p, seed=1), tmp_path / "run_sde")
+    model = PPO.load(run / "final_model.zip")
+    assert model.use_sde and model.sde_sample_freq == 8
+    full = json.loads((run / "config.json").read_text())
+    assert full["hyperparams"]["use_sde"] is True

@@ -118,7 +118,7 @@ def load_hyperparams(name_or_path: str, env_id: str) -> dict[str, Any]:
     hp = dict(data[env_id])
     allowed = {"n_envs", "n_timesteps", "policy", "n_steps", "batch_size", "n_epochs", "gamma",
                "gae_lambda", "learning_rate", "ent_coef", "vf_coef", "clip_range",
-               "max_grad_norm", "policy_kwargs", "normalize"}
+               "max_grad_norm", "policy_kwargs", "normalize", "use_sde", "sde_sample_freq"}
     unknown = set(hp) - allowed
     if unknown:
         raise ConfigError(f"{path}: unknown hyperparameters {sorted(unknown)}; valid: "

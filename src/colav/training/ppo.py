@@ -41,7 +41,7 @@ from colav.training.config import TrainConfig, _policy_kwargs, load_hyperparams
 from colav.training.vec_env import GroupedSubprocVecEnv
 
 _PPO_KEYS = ("n_steps", "batch_size", "n_epochs", "gamma", "gae_lambda", "learning_rate",
-             "ent_coef", "vf_coef", "clip_range", "max_grad_norm")
+             "ent_coef", "vf_coef", "clip_range", "max_grad_norm", "use_sde", "sde_sample_freq")
 
 
 def _make_env(env_id: str, reward: str, env_kwargs: dict, monitor_path: str):
