@@ -65,3 +65,12 @@ def test_policy_object_gives_the_same_episodes_as_its_name():
     assert b["policy"] == "LOSPolicy"
     with pytest.raises(TypeError):
         make_policy(42, None)
+
+
+def test_agent_directory_path_resolves_to_the_agent():
+    from colav.agents import AGENT_DIR
+
+    pol, name = make_policy(str(AGENT_DIR / "risk"), None)
+    assert name == "agent:risk" and hasattr(pol, "weights")
+    with pytest.raises(ValueError, match="los-path"):
+        make_policy("nonsense", None)

@@ -48,7 +48,11 @@ class SB3Policy:
     """A saved Stable-Baselines3 PPO agent acting deterministically (torch imported lazily)."""
 
     def __init__(self, path):
-        from stable_baselines3 import PPO
+        try:
+            from stable_baselines3 import PPO
+        except ImportError:
+            raise ImportError("loading an SB3 agent needs the train extra: "
+                              "pip install 'colav[train]'") from None
 
         self.path = str(path)
         self.model = PPO.load(self.path, device="cpu")
@@ -68,7 +72,7 @@ def resolve_policy(policy):
         s = str(policy)
         if s in SCRIPTED_POLICIES:
             return make_scripted(s), s
-        if s.endswith(".zip") or Path(s).exists():
+        if s.endswith(".zip") or Path(s).is_file():
             if not Path(s).exists():
                 raise FileNotFoundError(f"agent file not found: {s}")
             p = SB3Policy(s)

@@ -62,37 +62,21 @@ class PathLOSPolicy:
 
 
 def make_policy(spec, env):
-    """A policy from a scripted name, a shipped agent, an SB3 ``.zip`` path or an object with
-    ``act(obs)``; returns ``(policy, name)``."""
-    if not isinstance(spec, str | Path):
-        if not (hasattr(spec, "act") or callable(spec)):
-            raise TypeError("policy must be a name, a path or an object with act(obs)")
-        return spec, getattr(spec, "name", type(spec).__name__)
-    spec = str(spec)
+    """``(policy, name)``: the LOS baselines ``"los"`` / ``"los-path"`` (which need the env),
+    else anything :func:`colav.evaluation.colreg_harness.resolve_policy` takes (a scripted
+    name, a shipped agent, an SB3 ``.zip`` path or an object with ``act(obs)``)."""
     if spec == "los":
         from colav.policies import LOSPolicy
 
         return LOSPolicy(), "los"
     if spec == "los-path":
         return PathLOSPolicy(env), "los-path"
-    path = Path(spec)
-    if path.suffix == ".zip":
-        if not path.is_file():
-            raise FileNotFoundError(f"agent file not found: {path}")
-        try:
-            import stable_baselines3  # noqa: F401
-        except ImportError:
-            raise ImportError("loading an SB3 agent needs the train extra: "
-                              "pip install 'colav[train]'") from None
-        from colav.evaluation.colreg_harness import SB3Policy
+    from colav.evaluation.colreg_harness import resolve_policy
 
-        return SB3Policy(path), path.stem
-    from colav.agents import available_agents, load_agent
-
-    if spec in available_agents() or (path / "policy.npz").exists():
-        return load_agent(spec), f"agent:{path.name}"
-    raise ValueError(f"unknown policy {spec!r}: use one of {SCRIPTED}, a shipped agent "
-                     f"({', '.join(available_agents()) or 'none yet'}) or an SB3 .zip path")
+    try:
+        return resolve_policy(spec)
+    except ValueError as exc:
+        raise ValueError(f"{exc}, or a LOS baseline ({', '.join(SCRIPTED)})") from None
 
 
 def _judge():
