@@ -34,6 +34,7 @@ class TurnAndReturn:
                  name: str | None = None, avoid_thrust: float | None = None):
         self.turn = math.radians(turn_deg)
         self.avoid_thrust = float(thrust if avoid_thrust is None else avoid_thrust)
+        self.manoeuvres = self.turn != 0.0 or self.avoid_thrust != float(thrust)
         self.trigger, self.open_margin = float(trigger), float(open_margin)
         self.gain, self.thrust, self.sensor_range = float(gain), float(thrust), float(sensor_range)
         self.name = name or f"turn{turn_deg:+g}@{trigger:g}m"
@@ -58,8 +59,7 @@ class TurnAndReturn:
 
     def act(self, obs) -> np.ndarray:
         d = self.sensed_distance(obs)
-        manoeuvre = self.turn != 0.0 or self.avoid_thrust != self.thrust
-        if self.phase == "path" and d <= self.trigger and manoeuvre:
+        if self.phase == "path" and d <= self.trigger and self.manoeuvres:
             self.phase = "avoid"
         if self.phase == "avoid":
             self.d_min = min(self.d_min, d)

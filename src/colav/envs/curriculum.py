@@ -76,12 +76,15 @@ class CurriculumScenario:
         self.variation, self.speed_variation = float(variation), float(speed_variation)
         self.start_range = (lo, hi)
         self.sea = MovingObstaclesScenario(env_config)
-        self.last_component = None
         self.last_params: dict = {}
+
+    @property
+    def last_component(self) -> str | None:
+        """The component drawn by the last ``build`` (None before the first)."""
+        return self.last_params.get("component")
 
     def build(self, rng: np.random.Generator, cfg):
         comp = self.components[int(rng.choice(len(self.components), p=self.p))]
-        self.last_component = comp
         if comp == "moving_obstacles":
             self.last_params = {"component": comp}
             return self.sea.build(rng, cfg)

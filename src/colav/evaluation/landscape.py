@@ -39,7 +39,6 @@ def manoeuvre_returns(rewards=("qualitative", "risk"), scenarios=DEFAULT_SCENARI
 
     import colav  # noqa: F401  (registers the env ids)
     from colav.colregs.judge import judge_episode
-    from colav.colregs.scripted import SCRIPTED_POLICIES, make_scripted
     from colav.envs.encounters import ENV_IDS
     from colav.evaluation.colreg_harness import resolve_policy
     from colav.evaluation.rollout import record_episode
@@ -53,11 +52,9 @@ def manoeuvre_returns(rewards=("qualitative", "risk"), scenarios=DEFAULT_SCENARI
                 raise ValueError(f"unknown scenario {sc!r}; valid: {', '.join(ENV_IDS)}")
             env = gym.make(ENV_IDS[sc], reward=reward, reward_options=reward_options)
             for spec in policies:
-                shared, name = (None, spec) if spec in SCRIPTED_POLICIES else \
-                    resolve_policy(spec)
+                pol, name = resolve_policy(spec)
                 ret, passed, coll = [], [], []
                 for ep in range(episodes):
-                    pol = make_scripted(name) if shared is None else shared
                     if hasattr(pol, "reset"):
                         pol.reset(env)
                     rec = record_episode(env, pol, seed=seed + ep, policy_name=name)

@@ -123,13 +123,12 @@ def seed_curves(run_dirs, grid, window: int = 100, max_steps: float | None = Non
         steps = np.cumsum(ep["l"])
         keep = steps <= max_steps if max_steps is not None else np.ones(len(steps), bool)
         steps = steps[keep]
-        for k in out:
-            y = _smooth(np.nan_to_num(ep[k][keep]), window)
+        smooth = {k: _smooth(np.nan_to_num(ep[k][keep]), window) for k in out}
+        for k, y in smooth.items():
             v = np.interp(grid, steps, y) if len(steps) else np.full(len(grid), np.nan)
             v[grid > (steps[-1] if len(steps) else -1)] = np.nan
             out[k].append(v)
-        ys = _smooth(np.nan_to_num(ep["reached_goal"][keep]), window)
-        hit = np.flatnonzero(ys >= 0.5)
+        hit = np.flatnonzero(smooth["reached_goal"] >= 0.5)
         to_half.append(float(steps[hit[0]]) if hit.size else np.nan)
     res = {k: np.array(v) for k, v in out.items()}
     res["to_half"] = np.array(to_half)

@@ -28,10 +28,11 @@ from colav.training.export import export_model
 KEEP = ("r", "l", "t", "collision", "reached_goal", "progress")
 
 
-def _previous_stages(init_policy: str | None, out: Path) -> tuple[list[dict], float]:
+def _previous_stages(init_policy: str | None) -> tuple[list[dict], float]:
     """Earlier stages of a warm-started run: ``([{"meta", "csv"}, ...], time offset [s])``.
 
-    Read before the export overwrites ``out`` (a stage-2 agent usually replaces its stage 1).
+    Read before the export overwrites the agent directory (a stage-2 agent usually replaces
+    its stage 1).
     """
     if not init_policy:
         return [], 0.0
@@ -88,7 +89,7 @@ def ship(run_dir, name: str, model: str | None = None, results: str | None = Non
     if results:
         meta["evaluation"] = json.loads(Path(results).read_text())
     out = AGENT_DIR / name
-    stages, t0 = _previous_stages(tr.get("init_policy"), out)
+    stages, t0 = _previous_stages(tr.get("init_policy"))
     if stages:
         meta["previous_stages"] = [s["meta"] for s in stages]
     export_model(model_path, out, meta)
@@ -98,8 +99,8 @@ def ship(run_dir, name: str, model: str | None = None, results: str | None = Non
     for k, st in enumerate(stages, 1):
         (mon / f"stage{k}.monitor.csv").write_text(st["csv"], encoding="utf-8")
     with open(mon / "training.monitor.csv", "w", encoding="utf-8") as fh:
-        fh.write('#{"t_start": %.6g, "env_id": "%s", "note": "merged from all ranks"}\n'
-                 % (t0, tr["env_id"]))
+        fh.write("#" + json.dumps({"t_start": t0, "env_id": tr["env_id"],
+                                   "note": "merged from all ranks"}) + "\n")
         fh.write(",".join(KEEP) + "\n")
         if "abs_t" not in ep:  # no episode finished
             return out
