@@ -16,11 +16,12 @@ from colav.envs.colav_env import EnvConfig
 from colav.envs.scenarios import TrafficConfig
 from colav.rewards.base import RewardConfig
 from colav.rewards.qualitative import QualitativeConfig
+from colav.rewards.colreg_term import ColregTermConfig
 from colav.rewards.risk import RiskConfig
 from colav.sensing.rangefinder import SensorConfig
 
 CONFIGS = [VesselConfig, SensorConfig, TrafficConfig, RewardConfig, EnvConfig,
-           QualitativeConfig, RiskConfig]
+           QualitativeConfig, RiskConfig, ColregTermConfig]
 
 
 def field_docstrings(cls) -> dict[str, str]:

@@ -536,7 +536,7 @@ def test_selectable_in_training_env(reward):
     rng = np.random.default_rng(0)
     los = LOSPolicy()
     obs, info = env.reset(seed=3)
-    keys = {"path", "static", "dynamic", "existence", "collision", "lam", "total"}
+    keys = {"path", "static", "dynamic", "existence", "collision", "lam", "total", "colreg"}
     seen_dyn = 0
     for k in range(600):
         # 300 random steps, then 300 LOS steps (which reach the traffic near the path)
@@ -544,6 +544,7 @@ def test_selectable_in_training_env(reward):
         obs, r, term, trunc, info = env.step(a)
         t = info["reward_terms"]
         assert set(t) == keys
+        assert t["colreg"] == 0.0          # the optional colav term is off by default
         assert obs[-1] == np.float32(t["lam"])
         assert math.isfinite(r) and r == t["total"]
         if not info["collision"]:

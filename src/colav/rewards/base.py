@@ -16,6 +16,7 @@ Shared path-following term (Eq. 3.4.3)
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, NamedTuple
 
@@ -54,6 +55,9 @@ class RewardTerms(NamedTuple):
     collision: float
     lam: float
     total: float
+    colreg: float = 0.0
+    """The optional COLREG passing-side term (colav addition, 0 unless enabled;
+    :mod:`colav.rewards.colreg_term`), already included in ``total``."""
 
     def as_dict(self) -> dict[str, float]:
         return self._asdict()
@@ -88,11 +92,12 @@ class RewardDesign:
 
     name = "base"
 
-    def __init__(self, config: RewardConfig | None = None, **kwargs):
+    def __init__(self, config: RewardConfig | None = None, *, colreg=None, **kwargs):
         self.config = config or RewardConfig()
         if kwargs:
             raise ConfigError(f"unknown reward options {sorted(kwargs)} for {self.name!r}; "
-                              f"valid keys: config")
+                              f"valid keys: config, colreg")
+        self.colreg = _colreg_term(colreg)
 
     def colav_terms(self, tr: Transition) -> tuple[float, float, float]:
         raise NotImplementedError
@@ -101,10 +106,31 @@ class RewardDesign:
         cfg = self.config
         r_path = path_reward(tr.state.u, tr.nav.heading_error, tr.nav.cross_track_error, cfg)
         r_stat, r_dyn, lam = self.colav_terms(tr)
+        r_col = self.colreg(tr) if self.colreg is not None else 0.0
         if tr.collision:
-            return RewardTerms(r_path, r_stat, r_dyn, 0.0, cfg.r_collision, lam, cfg.r_collision)
+            return RewardTerms(r_path, r_stat, r_dyn, 0.0, cfg.r_collision, lam, cfg.r_collision,
+                               r_col)
         total = lam * r_path + (1.0 - lam) * (r_stat + r_dyn) + cfg.r_exists  # Eq. 3.4.1
-        return RewardTerms(r_path, r_stat, r_dyn, cfg.r_exists, 0.0, lam, total)
+        return RewardTerms(r_path, r_stat, r_dyn, cfg.r_exists, 0.0, lam, total + r_col, r_col)
+
+
+def _colreg_term(value):
+    """``None`` -> no term; a :class:`ColregTermConfig`, a mapping of its fields or ``True``
+    (defaults) -> a :class:`~colav.rewards.colreg_term.ColregTerm`."""
+    if value is None or value is False:
+        return None
+    from colav.config import override
+    from colav.rewards.colreg_term import ColregTerm, ColregTermConfig
+    if value is True:
+        cfg = ColregTermConfig()
+    elif isinstance(value, ColregTermConfig):
+        cfg = value
+    elif isinstance(value, Mapping):
+        cfg = override(ColregTermConfig(), value)
+    else:
+        raise ConfigError(f"reward option 'colreg' must be a ColregTermConfig, a mapping or "
+                          f"true, got {type(value).__name__}")
+    return ColregTerm(cfg)
 
 
 class PathOnlyReward(RewardDesign):

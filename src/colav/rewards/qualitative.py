@@ -349,13 +349,14 @@ class QualitativeReward(RewardDesign):
     """
 
     name = "qualitative"
-    options = ("config", "qualitative")
+    options = ("config", "qualitative", "colreg")
 
-    def __init__(self, config: RewardConfig | None = None, *, qualitative=None, **kwargs: Any):
+    def __init__(self, config: RewardConfig | None = None, *, qualitative=None, colreg=None,
+                 **kwargs: Any):
         if kwargs:
             raise ConfigError(f"unknown reward options {sorted(kwargs)} for {self.name!r}; "
                               f"valid keys: {', '.join(self.options)}")
-        super().__init__(config)
+        super().__init__(config, colreg=colreg)
         self.qualitative = as_config(QualitativeConfig, qualitative, "qualitative")
         self._features = ScanFeatures(self.qualitative)
 

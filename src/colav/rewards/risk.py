@@ -391,14 +391,14 @@ class RiskReward(RewardDesign):
     """
 
     name = "risk"
-    options = ("config", "qualitative", "risk")
+    options = ("config", "qualitative", "risk", "colreg")
 
     def __init__(self, config: RewardConfig | None = None, *, qualitative=None, risk=None,
-                 **kwargs: Any):
+                 colreg=None, **kwargs: Any):
         if kwargs:
             raise ConfigError(f"unknown reward options {sorted(kwargs)} for {self.name!r}; "
                               f"valid keys: {', '.join(self.options)}")
-        super().__init__(config)
+        super().__init__(config, colreg=colreg)
         self.qualitative = as_config(QualitativeConfig, qualitative, "qualitative")
         self.risk = as_config(RiskConfig, risk, "risk")
         self._features = ScanFeatures(self.qualitative)
