@@ -587,3 +587,43 @@ def test_write_all_figures(tmp_path):
                             "5_5"))
     for p in paths:
         assert p.stat().st_size > 10_000 and p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@settings(max_examples=100, deadline=None)
+@given(own=st.tuples(st.floats(-math.pi, math.pi), st.floats(0, 10), st.floats(-1, 1)),
+       ships=st.lists(ship_st, min_size=1, max_size=5))
+def test_cpa_gate_scales_each_cri_and_hot_path_matches(own, ships):
+    psi, u, v = own
+    ships = [s for s in ships if math.hypot(s[0], s[1]) > 80.0]
+    if not ships:
+        return
+    state = VesselState(0.0, 0.0, psi, u, v, 0.0)
+    w = make_world(state, ships=ships)
+    gated = RiskConfig(cpa_gate=True)
+    args = ((0.0, 0.0), rk.own_velocity(psi, u, v), psi, w.ships.position, w.ships.velocity,
+            L_PP)
+    plain, comp = rk.ship_risk(*args), rk.ship_risk(*args, gated)
+    assert np.allclose(comp.cri, plain.cri * np.sqrt(plain.u_dcpa * plain.u_tcpa))
+    tr = transition(w)
+    detected = np.unique(tr.scan.target[tr.scan.moving])
+    _, r_dyn, _ = RiskReward(risk={"cpa_gate": True}).colav_terms(tr)
+    assert r_dyn == pytest.approx(-10.0 * float(np.sum(comp.cri[detected])), abs=1e-9)
+
+
+def test_cpa_gate_by_hand():
+    # Head-on, 1 km ahead, 10 m/s closing, passing 400 m to starboard (beyond d_L = 320 m):
+    # DCPA = 400, u_DCPA = ((1500 - 400) / 1180)^2; TCPA = 100 s,
+    # t_L = 0, t_U = sqrt(1500^2 - 400^2) / 10, u_TCPA = ((t_U - 100) / t_U)^2.
+    comp = rk.ship_risk((0.0, 0.0), (5.0, 0.0), 0.0, [(1000.0, 400.0)], [(-5.0, 0.0)], L_PP,
+                        RiskConfig(cpa_gate=True))
+    ud = ((1500.0 - 400.0) / 1180.0) ** 2
+    t_u = math.sqrt(1500.0 ** 2 - 400.0 ** 2) / 10.0
+    ut = ((t_u - 100.0) / t_u) ** 2
+    theta = math.atan2(400.0, 1000.0)                  # 21.8 deg to starboard: u_theta = 1
+    r = math.hypot(1000.0, 400.0)                      # beyond R_U: u_R = 0
+    uv = 5.0 * 1000.0 / (r * 5.0)                      # v_y / |v_TS|, towards the own ship
+    assert theta < math.radians(45.0)
+    raw = 0.3 * math.sqrt(ud * ut) + 0.2 * 1.0 + 0.0 + 0.2 * uv
+    assert comp.cri[0] == pytest.approx(raw * math.sqrt(ud * ut))
+    with pytest.raises(ConfigError, match="cpa_gate"):
+        RiskConfig(cpa_gate="yes")

@@ -106,6 +106,11 @@ class RiskConfig:
     """Minimal safe encounter distance d_L (Eq. 3.5.4-3.5.7) [m]. Source: Table 3.5.1."""
     d_u: float = 1500.0
     """Absolute safe encounter distance d_U (Eq. 3.5.4-3.5.5) [m]. Source: Table 3.5.1 (= S_r)."""
+    cpa_gate: bool = False
+    """Multiply each ship's CRI by sqrt(u_DCPA u_TCPA) [bool]. Source: colav option, off = thesis
+    Eq. 3.5.13. Without it a ship inside the sensor range adds alpha_theta u_theta + alpha_V u_V
+    (up to 0.4, i.e. a penalty of 4 per step) even when its CPA is far outside d_U, so an agent
+    is paid to keep every ship beyond sensor range (docs/rewards.md, docs/agents.md)."""
     lam_source: str = "prioritisation"
     """Weighting lambda of Eq. 3.5.1 [-]: "prioritisation" = min lambda_i of Eq. 3.4.10 over the
     target-ship rays (RewardConfig.lam if none), "fixed" = RewardConfig.lam. Source: colav reading
@@ -114,7 +119,7 @@ class RiskConfig:
     def __post_init__(self):
         for f in self.__dataclass_fields__:
             v = getattr(self, f)
-            if f in ("lam_source", "l_pp"):
+            if f in ("lam_source", "l_pp", "cpa_gate"):
                 continue
             if not (isinstance(v, int | float) and math.isfinite(v)):
                 raise ConfigError(f"RiskConfig.{f} must be a finite number, got {v!r}")
@@ -131,6 +136,8 @@ class RiskConfig:
         if min(alphas) < 0 or abs(sum(alphas) - 1.0) > 1e-9:
             raise ConfigError(f"RiskConfig weights must be >= 0 and sum to 1 (Eq. 3.5.14), "
                               f"got {alphas}")
+        if not isinstance(self.cpa_gate, bool):
+            raise ConfigError(f"RiskConfig.cpa_gate must be true or false, got {self.cpa_gate!r}")
         if self.lam_source not in ("prioritisation", "fixed"):
             raise ConfigError("RiskConfig.lam_source must be 'prioritisation' or 'fixed'")
 
@@ -312,8 +319,10 @@ def ship_risk(own_xy, own_vel, own_psi: float, ts_xy, ts_vel, l_pp: float,
     sp = np.hypot(v_ts[:, 0], v_ts[:, 1])
     ok = (sp > _TINY) & (r > _TINY)
     uv = np.where(ok, v_y / np.where(ok, sp, 1.0), 0.0)
-    return RiskComponents(r, theta, dcpa, tcpa, vr, ud, ut, uth, ur, uv,
-                          cri(ud, ut, uth, ur, uv, cfg))
+    c = cri(ud, ut, uth, ur, uv, cfg)
+    if cfg.cpa_gate:
+        c = c * np.sqrt(ud * ut)
+    return RiskComponents(r, theta, dcpa, tcpa, vr, ud, ut, uth, ur, uv, c)
 
 
 def _clip01(q: float) -> float:
@@ -374,8 +383,11 @@ class _ScalarCRI:
         ur = q * q
         sp = math.hypot(vn, ve)                              # Eq. 3.5.12
         uv = -(vn * px + ve * py) / (r * sp) if sp > _TINY and r > _TINY else 0.0
-        val = (cfg.alpha_cpa * math.sqrt(ud * ut) + cfg.alpha_theta * uth + cfg.alpha_r * ur
+        g = math.sqrt(ud * ut)
+        val = (cfg.alpha_cpa * g + cfg.alpha_theta * uth + cfg.alpha_r * ur
                + cfg.alpha_v * uv)                          # Eq. 3.5.13
+        if cfg.cpa_gate:
+            val *= g
         return val if val > 0.0 else 0.0
 
 
