@@ -434,6 +434,12 @@ def test_cri_in_unit_interval_and_hot_path_matches(own, ships):
     detected = np.unique(tr.scan.target[tr.scan.moving])
     _, r_dyn, _ = RiskReward().colav_terms(tr)
     assert r_dyn == pytest.approx(-10.0 * float(np.sum(comp.cri[detected])), abs=1e-9)
+    # The optional CPA gate scales each CRI by sqrt(u_DCPA u_TCPA), in both code paths.
+    gated = rk.ship_risk((0.0, 0.0), rk.own_velocity(psi, u, v), psi, w.ships.position,
+                         w.ships.velocity, L_PP, RiskConfig(cpa_gate=True))
+    assert np.allclose(gated.cri, comp.cri * np.sqrt(comp.u_dcpa * comp.u_tcpa))
+    _, r_gated, _ = RiskReward(risk={"cpa_gate": True}).colav_terms(tr)
+    assert r_gated == pytest.approx(-10.0 * float(np.sum(gated.cri[detected])), abs=1e-9)
 
 
 @settings(max_examples=150, deadline=None)
@@ -587,27 +593,6 @@ def test_write_all_figures(tmp_path):
                             "5_5"))
     for p in paths:
         assert p.stat().st_size > 10_000 and p.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-
-
-@settings(max_examples=100, deadline=None)
-@given(own=st.tuples(st.floats(-math.pi, math.pi), st.floats(0, 10), st.floats(-1, 1)),
-       ships=st.lists(ship_st, min_size=1, max_size=5))
-def test_cpa_gate_scales_each_cri_and_hot_path_matches(own, ships):
-    psi, u, v = own
-    ships = [s for s in ships if math.hypot(s[0], s[1]) > 80.0]
-    if not ships:
-        return
-    state = VesselState(0.0, 0.0, psi, u, v, 0.0)
-    w = make_world(state, ships=ships)
-    gated = RiskConfig(cpa_gate=True)
-    args = ((0.0, 0.0), rk.own_velocity(psi, u, v), psi, w.ships.position, w.ships.velocity,
-            L_PP)
-    plain, comp = rk.ship_risk(*args), rk.ship_risk(*args, gated)
-    assert np.allclose(comp.cri, plain.cri * np.sqrt(plain.u_dcpa * plain.u_tcpa))
-    tr = transition(w)
-    detected = np.unique(tr.scan.target[tr.scan.moving])
-    _, r_dyn, _ = RiskReward(risk={"cpa_gate": True}).colav_terms(tr)
-    assert r_dyn == pytest.approx(-10.0 * float(np.sum(comp.cri[detected])), abs=1e-9)
 
 
 def test_cpa_gate_by_hand():
