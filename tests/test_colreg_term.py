@@ -201,3 +201,12 @@ def test_env_reward_terms_sum_with_term():
         assert r == pytest.approx(t["lam"] * t["path"] + (1 - t["lam"]) * (t["static"]
                                   + t["dynamic"]) + t["existence"] + t["colreg"])
     env.close()
+
+
+def test_crossing_range_limits_the_crossing_penalty():
+    # A crossing ship latched at 1.4 km, then 1.2 km away: counted with the default 1.5 km
+    # crossing range, not with a 1 km one, always with 1e9 (the stage-2 setting).
+    ship = [(1000.0, 1000.0, -math.pi / 2, 10.0)]           # 1414 m, collision course
+    for rng, expected in ((1500.0, -0.5), (1000.0, 0.0), (1e9, -0.5)):
+        term = ColregTerm(ColregTermConfig(crossing_range=rng))
+        assert term(transition(make_world(own(), ships=ship))) == pytest.approx(expected)

@@ -246,3 +246,30 @@ def test_gsde_hyperparameters_reach_ppo(tmp_path):
     assert model.use_sde and model.sde_sample_freq == 8
     full = json.loads((run / "config.json").read_text())
     assert full["hyperparams"]["use_sde"] is True
+
+
+def test_ship_a_checkpoint_of_a_stopped_run(tiny, tmp_path, monkeypatch):
+    """A run stopped after a checkpoint (no timing.json) ships from that checkpoint: the timing
+    comes from train.log, later episodes are dropped, the reward options are in the command."""
+    import colav.training.ship as ship_mod
+    from colav.plotting.training_curves import load_episodes
+
+    monkeypatch.setattr(ship_mod, "AGENT_DIR", tmp_path / "agents")
+    kwargs = dict(SHORT, reward_options={"colreg": {"weight": 2.0}})
+    run = train(cfg_for(tiny, seed=3, env_kwargs=kwargs), tmp_path / "run")
+    (run / "timing.json").unlink()
+    ckpts = sorted((run / "checkpoints").glob("ckpt_*.zip"),
+                   key=lambda p: int(p.stem.split("_")[1]))
+    ck = ckpts[0]
+    steps = int(ck.stem.split("_")[1])
+    assert steps < 512
+    out = ship_mod.ship(run, "b", model=str(ck))
+    meta = json.loads((out / "agent.json").read_text())
+    assert f"--steps {steps} " in meta["command"]
+    assert json.loads(meta["command"].split("--env-kwargs ")[1].strip("'")) == kwargs
+    seg = meta["training"]["segments"][0]
+    assert seg["source"].startswith("train.log") and seg["steps_end"] == steps
+    lines = [ln for ln in (run / "train.log").read_text().splitlines() if "steps=" in ln]
+    at = [ln for ln in lines if int(ln.split("steps=")[1].split()[0]) <= steps][-1]
+    assert seg["episodes"] == int(at.split("episodes=")[1].split()[0])
+    assert len(load_episodes(out)["r"]) == min(seg["episodes"], len(load_episodes(run)["r"]))

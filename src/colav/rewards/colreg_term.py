@@ -29,7 +29,8 @@ Definition (per step, for every target ship ``k``)
   after :math:`t_c = -\eta/\dot\eta` (if :math:`0 < t_c \le` ``horizon``), at the along-track
   position :math:`b = \xi + \dot\xi t_c` (:math:`b > 0`: ahead of the TS, the judge's
   "crossed ahead"). The penalty is :math:`\mathrm{clip}((b + m)/s, 0, 1)`: 0 when the own ship
-  is predicted to pass at least ``m`` astern of the TS.
+  is predicted to pass at least ``m`` astern of the TS. Applied while the range is within
+  ``crossing_range``.
 
 The step reward gets :math:`r_{colreg} = -w_c \sum_k \mathrm{penalty}_k` added after Eq. 3.4.1
 (outside the λ weighting), reported as ``reward_terms["colreg"]``; the collision step keeps
@@ -69,6 +70,10 @@ class ColregTermConfig:
     width: float = 300.0
     """Width s of the linear ramp from penalty 0 to 1 [m]. Source: colav choice (= 2 m, so a
     collision course scores ½)."""
+    crossing_range: float = 1500.0
+    """Range within which a latched crossing ship is penalised [m]. Source: colav choice, = the
+    latch range (head-on ships always use the latch range). The stage-2 runs of the shipped
+    agents (commit b2f87d0) had no such limit: set 1e9 to reproduce them."""
     horizon: float = 600.0
     """Longest predicted time to crossing the TS's track that still counts [s]. Source: colav
     choice: 2.5x the time to cover the latch range at the crossing scenarios' closing speed."""
@@ -77,13 +82,13 @@ class ColregTermConfig:
     (colav.colregs.presets), so the term and the judge agree on the situation."""
 
     def __post_init__(self):
-        for f in ("weight", "latch_range", "margin", "width", "horizon"):
+        for f in ("weight", "latch_range", "crossing_range", "margin", "width", "horizon"):
             v = getattr(self, f)
             if not (isinstance(v, int | float) and math.isfinite(v)):
                 raise ConfigError(f"ColregTermConfig.{f} must be a finite number, got {v!r}")
         if self.weight < 0 or self.margin < 0:
             raise ConfigError("ColregTermConfig.weight and margin must be >= 0")
-        if self.latch_range <= 0 or self.width <= 0 or self.horizon <= 0:
+        if min(self.latch_range, self.crossing_range, self.width, self.horizon) <= 0:
             raise ConfigError("ColregTermConfig.latch_range, width and horizon must be positive")
         try:
             get_preset(self.preset)
@@ -174,5 +179,6 @@ class ColregTerm:
                 if rng <= cfg.latch_range:
                     total += head_on_penalty(px, py, vt_n - vo_n, vt_e - vo_e, s.psi, cfg)
             elif sit in (enc.CROSSING_GIVE_WAY, enc.CROSSING_STAND_ON):
-                total += crossing_penalty(px, py, vo_n, vo_e, vt_n, vt_e, cfg)
+                if rng <= cfg.crossing_range:
+                    total += crossing_penalty(px, py, vo_n, vo_e, vt_n, vt_e, cfg)
         return -cfg.weight * total

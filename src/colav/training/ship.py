@@ -57,15 +57,35 @@ def _previous_stages(init_policy: str | None) -> tuple[list[dict], float]:
     return stages, float(ep["abs_t"].max()) + 1.0
 
 
+def _timing_from_log(log: Path, steps: int) -> dict:
+    """Timing segment of a run stopped after its checkpoint at ``steps`` (no timing.json): the
+    last ``train.log`` line at or before ``steps`` (wall time = env + learning time there)."""
+    best = None
+    for line in log.read_text().splitlines():
+        f = dict(kv.split("=", 1) for kv in line.split()[1:] if "=" in kv)
+        if "steps" in f and int(f["steps"]) <= steps:
+            best = f
+    if best is None:
+        raise FileNotFoundError(f"{log}: no progress line at or before step {steps}")
+    env_s, learn_s = float(best["t_env"].rstrip("s")), float(best["t_learn"].rstrip("s"))
+    return {"wall_s": env_s + learn_s, "env_s": env_s, "learn_s": learn_s,
+            "steps_end": steps, "episodes": int(best["episodes"]), "stopped_by_rule": False,
+            "source": "train.log (run stopped after this checkpoint)"}
+
+
 def ship(run_dir, name: str, model: str | None = None, results: str | None = None) -> Path:
     run = Path(run_dir)
     full = json.loads((run / "config.json").read_text())
     tr = full["train"]
-    timing = json.loads((run / "timing.json").read_text())["segments"]
     model_path = Path(model) if model else run / "final_model.zip"
     from stable_baselines3 import PPO
 
     steps = int(PPO.load(model_path, device="cpu").num_timesteps)
+    timing_file = run / "timing.json"
+    if timing_file.exists():
+        timing = json.loads(timing_file.read_text())["segments"]
+    else:  # a run stopped after a checkpoint: the train.log line at that step
+        timing = [_timing_from_log(run / "train.log", steps)]
     # The learning rate is constant, so the checkpoint at `steps` of a longer run is the final
     # model of a run with --steps = steps (same seed, same vec-env layout).
     command = f"colav train --reward {tr['reward']} --out runs/{name} --seed {tr['seed']} "
@@ -76,6 +96,8 @@ def ship(run_dir, name: str, model: str | None = None, results: str | None = Non
         if tr.get("init_thrust_scale", 1.0) != 1.0:
             command += f"--init-thrust-scale {tr['init_thrust_scale']:g} "
     command += f"--steps {steps} --hyperparams {Path(tr['hyperparams']).stem}"
+    if tr.get("env_kwargs"):
+        command += f" --env-kwargs '{json.dumps(tr['env_kwargs'], sort_keys=True)}'"
     meta = {
         "name": name, "reward": tr["reward"], "env_id": tr["env_id"], "command": command,
         "model_file": model_path.name,
@@ -94,6 +116,9 @@ def ship(run_dir, name: str, model: str | None = None, results: str | None = Non
         meta["previous_stages"] = [s["meta"] for s in stages]
     export_model(model_path, out, meta)
     ep = load_episodes(run)
+    n_ep = int(sum(s["episodes"] for s in timing))
+    if "abs_t" in ep and len(ep["r"]) > n_ep:  # drop episodes after the shipped checkpoint
+        ep = {k: v[:n_ep] for k, v in ep.items()}  # load_episodes sorts by time
     mon = out / "monitor"
     mon.mkdir(parents=True, exist_ok=True)
     for k, st in enumerate(stages, 1):
