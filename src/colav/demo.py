@@ -44,13 +44,19 @@ def run_demo(out_dir="colav-demo", episodes: int = 10, real_scenario: str = "tro
 
     if agents:
         lines += ["## Shipped agents", "",
-                  "| agent | reward | training steps | training wall time | command |",
-                  "|---|---|---|---|---|"]
+                  "Each agent was trained in stages (a warm-started stage continues from the "
+                  "actor of the one before it, docs/agents.md); the last row of an agent is "
+                  "its shipped policy.", "",
+                  "| agent | stage | reward | env | steps | wall time | command |",
+                  "|---|---|---|---|---|---|---|"]
         for a in agents:
             meta = json.loads((AGENT_DIR / a / "agent.json").read_text())
-            tr = meta.get("training", {})
-            lines.append(f"| {a} | {meta.get('reward', '?')} | {tr.get('steps', '?')} | "
-                         f"{tr.get('wall_time_h', '?')} h | `{meta.get('command', '?')}` |")
+            stages = list(meta.get("previous_stages", [])) + [meta]
+            for k, st in enumerate(stages, 1):
+                tr = st.get("training", {})
+                lines.append(f"| {a} | {k}/{len(stages)} | {st.get('reward', '?')} | "
+                             f"{st.get('env_id', '?')} | {tr.get('steps', '?')} | "
+                             f"{tr.get('wall_time_h', '?')} h | `{st.get('command', '?')}` |")
         lines.append("")
 
     lines += ["## COLREG suite", "",

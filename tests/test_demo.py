@@ -1,0 +1,23 @@
+"""`colav demo` end to end on one episode per scenario (the shipped qualitative agent)."""
+
+from __future__ import annotations
+
+import json
+
+from colav.agents import AGENT_DIR
+from colav.demo import run_demo
+
+
+def test_demo_report(tmp_path):
+    report = run_demo(tmp_path / "demo", episodes=1, real_episodes=1, agents=["qualitative"],
+                      baseline=False)
+    text = report.read_text()
+    meta = json.loads((AGENT_DIR / "qualitative" / "agent.json").read_text())
+    n = len(meta.get("previous_stages", [])) + 1
+    # One row per training stage, the last one with the shipped agent's command.
+    assert f"| qualitative | {n}/{n} | qualitative |" in text
+    assert meta["command"] in text
+    for scenario in ("head_on", "crossing_starboard", "crossing_port", "trondheim"):
+        assert scenario in text
+    figures = [ln.split("](")[1].rstrip(")") for ln in text.splitlines() if ln.startswith("![")]
+    assert figures and all((report.parent / f).exists() for f in figures)
