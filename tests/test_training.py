@@ -248,16 +248,19 @@ def test_gsde_hyperparameters_reach_ppo(tmp_path):
     assert full["hyperparams"]["use_sde"] is True
 
 
-def test_ship_a_checkpoint_of_a_stopped_run(tiny, tmp_path, monkeypatch):
-    """A run stopped after a checkpoint (no timing.json) ships from that checkpoint: the timing
-    comes from train.log, later episodes are dropped, the reward options are in the command."""
+@pytest.mark.parametrize("stopped", [True, False])
+def test_ship_a_checkpoint_of_a_stopped_run(tiny, tmp_path, monkeypatch, stopped):
+    """A checkpoint of a run that was stopped after it (no timing.json) or that went on ships
+    with the timing of train.log at that step, later episodes dropped, the reward options in
+    the command."""
     import colav.training.ship as ship_mod
     from colav.plotting.training_curves import load_episodes
 
     monkeypatch.setattr(ship_mod, "AGENT_DIR", tmp_path / "agents")
     kwargs = dict(SHORT, reward_options={"colreg": {"weight": 2.0}})
     run = train(cfg_for(tiny, seed=3, env_kwargs=kwargs), tmp_path / "run")
-    (run / "timing.json").unlink()
+    if stopped:
+        (run / "timing.json").unlink()
     ckpts = sorted((run / "checkpoints").glob("ckpt_*.zip"),
                    key=lambda p: int(p.stem.split("_")[1]))
     ck = ckpts[0]

@@ -82,9 +82,9 @@ def ship(run_dir, name: str, model: str | None = None, results: str | None = Non
 
     steps = int(PPO.load(model_path, device="cpu").num_timesteps)
     timing_file = run / "timing.json"
-    if timing_file.exists():
-        timing = json.loads(timing_file.read_text())["segments"]
-    else:  # a run stopped after a checkpoint: the train.log line at that step
+    timing = json.loads(timing_file.read_text())["segments"] if timing_file.exists() else []
+    if not timing or timing[-1]["steps_end"] != steps:
+        # a checkpoint of a run that went on (or was stopped): the train.log line at that step
         timing = [_timing_from_log(run / "train.log", steps)]
     # The learning rate is constant, so the checkpoint at `steps` of a longer run is the final
     # model of a run with --steps = steps (same seed, same vec-env layout).
