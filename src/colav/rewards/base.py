@@ -20,7 +20,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, NamedTuple
 
-from colav.config import ConfigError
+from colav.config import ConfigError, override
 
 
 @dataclass(frozen=True)
@@ -114,23 +114,25 @@ class RewardDesign:
         return RewardTerms(r_path, r_stat, r_dyn, cfg.r_exists, 0.0, lam, total + r_col, r_col)
 
 
+def as_config(cls, value, name: str):
+    """``None`` -> defaults, an instance -> itself, a mapping -> strict override of defaults."""
+    if value is None:
+        return cls()
+    if isinstance(value, cls):
+        return value
+    if isinstance(value, Mapping):
+        return override(cls(), value)
+    raise ConfigError(f"reward option {name!r} must be a {cls.__name__} or a mapping, "
+                      f"got {type(value).__name__}")
+
+
 def _colreg_term(value):
-    """``None`` -> no term; a :class:`ColregTermConfig`, a mapping of its fields or ``True``
-    (defaults) -> a :class:`~colav.rewards.colreg_term.ColregTerm`."""
+    """``None`` / ``False`` -> no term; ``True`` (defaults), a :class:`ColregTermConfig` or a
+    mapping of its fields -> a :class:`~colav.rewards.colreg_term.ColregTerm`."""
     if value is None or value is False:
         return None
-    from colav.config import override
     from colav.rewards.colreg_term import ColregTerm, ColregTermConfig
-    if value is True:
-        cfg = ColregTermConfig()
-    elif isinstance(value, ColregTermConfig):
-        cfg = value
-    elif isinstance(value, Mapping):
-        cfg = override(ColregTermConfig(), value)
-    else:
-        raise ConfigError(f"reward option 'colreg' must be a ColregTermConfig, a mapping or "
-                          f"true, got {type(value).__name__}")
-    return ColregTerm(cfg)
+    return ColregTerm(as_config(ColregTermConfig, None if value is True else value, "colreg"))
 
 
 class PathOnlyReward(RewardDesign):

@@ -49,9 +49,6 @@ from colav.colregs import encounters as enc
 from colav.colregs.presets import get_preset
 from colav.config import ConfigError
 
-PENALISED = (enc.HEAD_ON, enc.CROSSING_GIVE_WAY, enc.CROSSING_STAND_ON)
-
-
 @dataclass(frozen=True)
 class ColregTermConfig:
     """Constants of the COLREG passing-side term (colav design, docs/rewards.md)."""
@@ -89,7 +86,8 @@ class ColregTermConfig:
         if self.weight < 0 or self.margin < 0:
             raise ConfigError("ColregTermConfig.weight and margin must be >= 0")
         if min(self.latch_range, self.crossing_range, self.width, self.horizon) <= 0:
-            raise ConfigError("ColregTermConfig.latch_range, width and horizon must be positive")
+            raise ConfigError("ColregTermConfig.latch_range, crossing_range, width and horizon "
+                              "must be positive")
         try:
             get_preset(self.preset)
         except ValueError as e:

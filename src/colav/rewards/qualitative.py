@@ -64,14 +64,13 @@ ray count.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
-from colav.config import ConfigError, override
-from colav.rewards.base import RewardConfig, RewardDesign, Transition
+from colav.config import ConfigError
+from colav.rewards.base import RewardConfig, RewardDesign, Transition, as_config
 
 
 @dataclass(frozen=True)
@@ -153,18 +152,6 @@ DEFAULT = QualitativeConfig()
 
 STARBOARD, PORT, STERN = 0, 1, 2
 """Bearing sector codes returned by :func:`bearing_sector` (Eq. 3.4.6)."""
-
-
-def as_config(cls, value, name: str):
-    """``None`` -> defaults, an instance -> itself, a mapping -> strict override of defaults."""
-    if value is None:
-        return cls()
-    if isinstance(value, cls):
-        return value
-    if isinstance(value, Mapping):
-        return override(cls(), value)
-    raise ConfigError(f"reward option {name!r} must be a {cls.__name__} or a mapping, "
-                      f"got {type(value).__name__}")
 
 
 # -- pure functions (scalars or numpy arrays) ---------------------------------------------------

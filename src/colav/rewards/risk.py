@@ -63,8 +63,8 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from colav.config import ConfigError
-from colav.rewards.base import RewardConfig, RewardDesign, Transition
-from colav.rewards.qualitative import QualitativeConfig, ScanFeatures, as_config
+from colav.rewards.base import RewardConfig, RewardDesign, Transition, as_config
+from colav.rewards.qualitative import QualitativeConfig, ScanFeatures
 
 _TINY = 1e-12
 
@@ -265,9 +265,13 @@ def u_velocity(v_x, v_y):
 
 def cri(ud, ut, uth, ur, uv, cfg: RiskConfig = DEFAULT):
     """Collision risk index (Eq. 3.5.13):
-    max(0, α_CPA sqrt(u_DCPA u_TCPA) + α_θ u_θ + α_R u_R + α_V u_V), in [0, 1]."""
-    val = (cfg.alpha_cpa * np.sqrt(np.asarray(ud) * np.asarray(ut)) + cfg.alpha_theta
-           * np.asarray(uth) + cfg.alpha_r * np.asarray(ur) + cfg.alpha_v * np.asarray(uv))
+    max(0, α_CPA sqrt(u_DCPA u_TCPA) + α_θ u_θ + α_R u_R + α_V u_V), in [0, 1]; times
+    sqrt(u_DCPA u_TCPA) with ``cfg.cpa_gate``."""
+    g = np.sqrt(np.asarray(ud) * np.asarray(ut))
+    val = (cfg.alpha_cpa * g + cfg.alpha_theta * np.asarray(uth) + cfg.alpha_r * np.asarray(ur)
+           + cfg.alpha_v * np.asarray(uv))
+    if cfg.cpa_gate:
+        val = val * g
     return np.maximum(0.0, val)
 
 
@@ -319,10 +323,8 @@ def ship_risk(own_xy, own_vel, own_psi: float, ts_xy, ts_vel, l_pp: float,
     sp = np.hypot(v_ts[:, 0], v_ts[:, 1])
     ok = (sp > _TINY) & (r > _TINY)
     uv = np.where(ok, v_y / np.where(ok, sp, 1.0), 0.0)
-    c = cri(ud, ut, uth, ur, uv, cfg)
-    if cfg.cpa_gate:
-        c = c * np.sqrt(ud * ut)
-    return RiskComponents(r, theta, dcpa, tcpa, vr, ud, ut, uth, ur, uv, c)
+    return RiskComponents(r, theta, dcpa, tcpa, vr, ud, ut, uth, ur, uv,
+                          cri(ud, ut, uth, ur, uv, cfg))
 
 
 def _clip01(q: float) -> float:

@@ -58,8 +58,9 @@ def _previous_stages(init_policy: str | None) -> tuple[list[dict], float]:
 
 
 def _timing_from_log(log: Path, steps: int) -> dict:
-    """Timing segment of a run stopped after its checkpoint at ``steps`` (no timing.json): the
-    last ``train.log`` line at or before ``steps`` (wall time = env + learning time there)."""
+    """Timing segment of a checkpoint at ``steps`` that is not the end of the run's timing.json
+    (the run was stopped after it, or went on): the last ``train.log`` line at or before
+    ``steps`` (wall time = env + learning time there)."""
     best = None
     for line in log.read_text().splitlines():
         f = dict(kv.split("=", 1) for kv in line.split()[1:] if "=" in kv)
@@ -70,7 +71,7 @@ def _timing_from_log(log: Path, steps: int) -> dict:
     env_s, learn_s = float(best["t_env"].rstrip("s")), float(best["t_learn"].rstrip("s"))
     return {"wall_s": env_s + learn_s, "env_s": env_s, "learn_s": learn_s,
             "steps_end": steps, "episodes": int(best["episodes"]), "stopped_by_rule": False,
-            "source": "train.log (run stopped after this checkpoint)"}
+            "source": "train.log (checkpoint before the end of the run)"}
 
 
 def ship(run_dir, name: str, model: str | None = None, results: str | None = None) -> Path:
