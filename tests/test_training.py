@@ -276,3 +276,45 @@ def test_ship_a_checkpoint_of_a_stopped_run(tiny, tmp_path, monkeypatch, stopped
     at = [ln for ln in lines if int(ln.split("steps=")[1].split()[0]) <= steps][-1]
     assert seg["episodes"] == int(at.split("episodes=")[1].split()[0])
     assert len(load_episodes(out)["r"]) == min(seg["episodes"], len(load_episodes(run)["r"]))
+
+
+def test_init_model_continues_actor_and_critic_and_ships_as_a_stage(tiny, tmp_path,
+                                                                    monkeypatch):
+    """--init-model copies the whole policy (actor, critic, log std) of a checkpoint; the
+    shipped stage records a command that starts from the previous stage's --out."""
+    import colav.training.ship as ship_mod
+    from colav.training.ppo import warm_start_model
+
+    monkeypatch.setattr(ship_mod, "AGENT_DIR", tmp_path / "agents")
+    run1 = train(cfg_for(tiny, seed=1), tmp_path / "run1")
+    src = PPO.load(run1 / "final_model.zip", device="cpu").policy.state_dict()
+    fresh = PPO.load(run1 / "final_model.zip", device="cpu")
+    for p in fresh.policy.parameters():  # scramble, then restore from the checkpoint
+        p.data.normal_()
+    warm_start_model(fresh, str(run1 / "final_model.zip"))
+    got = fresh.policy.state_dict()
+    assert all(np.array_equal(got[k].numpy(), src[k].numpy()) for k in src)
+    out1 = ship_mod.ship(run1, "a")
+    run2 = train(cfg_for(tiny, seed=2, init_model=str(run1 / "final_model.zip")),
+                 tmp_path / "run2")
+    assert json.loads((run2 / "config.json").read_text())["train"]["init_model"] \
+        == str(run1 / "final_model.zip")
+    out2 = ship_mod.ship(run2, "a", previous=str(out1))
+    meta = json.loads((out2 / "agent.json").read_text())
+    assert "--init-model runs/a/final_model.zip" in meta["command"]
+    assert "--out runs/a-stage2 " in meta["command"]
+    assert len(meta["previous_stages"]) == 1
+    assert (out2 / "monitor" / "stage1.monitor.csv").exists()
+
+
+def test_init_model_errors(tiny, tmp_path):
+    with pytest.raises(ConfigError, match="no such file"):
+        train(cfg_for(tiny, init_model=str(tmp_path / "nope.zip")), tmp_path / "r0")
+    assert not (tmp_path / "r0").exists()  # nothing written for a run that cannot start
+    with pytest.raises(ConfigError, match="exclusive"):
+        train(cfg_for(tiny, init_model="x.zip", init_policy="qualitative"), tmp_path / "r1")
+    big = tmp_path / "big.yml"
+    big.write_text(TINY_YAML.replace("pi=[64, 64]", "pi=[32, 32]"))
+    run = train(cfg_for(big, seed=1), tmp_path / "r2")
+    with pytest.raises(ConfigError, match="does not match"):
+        train(cfg_for(tiny, init_model=str(run / "final_model.zip")), tmp_path / "r3")

@@ -20,6 +20,7 @@ def _run(args) -> int:
                           vec_env=args.vec_env, checkpoint_freq=args.checkpoint_freq,
                           stop_rule=args.stop_rule, progress_bar=not args.no_progress,
                           env_kwargs=env_kwargs, init_policy=args.init_policy,
+                          init_model=args.init_model,
                           init_log_std=args.init_log_std,
                           init_thrust_scale=args.init_thrust_scale)
         run = train(cfg, args.out)
@@ -63,6 +64,10 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--init-policy", default=None, metavar="AGENT",
                    help="warm start: copy the actor of a shipped agent (qualitative, risk) or "
                         "of a directory with policy.npz; the critic starts fresh")
+    p.add_argument("--init-model", default=None, metavar="ZIP",
+                   help="warm start from a whole SB3 PPO checkpoint (actor, critic, log std); "
+                        "optimizer and step counter start fresh, env and hyperparameters are "
+                        "this run's")
     p.add_argument("--init-log-std", type=float, default=-1.0,
                    help="initial log std of the action noise with --init-policy")
     p.add_argument("--init-thrust-scale", type=float, default=1.0,

@@ -59,6 +59,12 @@ class TrainConfig:
     """Warm start: a shipped agent name or a directory holding ``policy.npz``; the actor MLP
     and action head start from its weights, the critic from scratch [-]. Source: colav choice
     (fine-tuning the session-1 agents on the curriculum, docs/agents.md)."""
+    init_model: str | None = None
+    """Warm start from a whole Stable-Baselines3 PPO checkpoint (``.zip``): actor, critic and
+    action log std are copied, the optimizer and step counter start fresh, and the env,
+    reward and hyperparameters are this run's own (unlike ``resume``). Exclusive with
+    ``init_policy`` [-]. Source: colav choice (fine-tuning stages, docs/agents.md): a fresh
+    critic first drags a trained actor down for ~1 M steps."""
     init_log_std: float = -1.0
     """Initial log standard deviation of the Gaussian actions when ``init_policy`` is set
     (std 0.37 in units of the [-1, 1] action) [-]. Source: colav choice: SB3's default 0 (std 1)

@@ -9,7 +9,8 @@ Writes ``src/colav/agents/files/NAME/``:
   progress) merged in time order, so ``colav plot training`` and ``colav demo`` can draw the
   training curves without the run directory.
 
-A run warm-started from a shipped agent (``--init-policy NAME``) is a second training stage:
+A run warm-started from a shipped agent (``--init-policy NAME``, or ``--init-model`` of its
+run with ``--previous NAME`` here) is a further training stage:
 the earlier stage's command, training record and evaluation go into ``agent.json`` under
 ``previous_stages`` and its episodes stay in the monitor folder (``stage<k>.monitor.csv``,
 shifted in time so that the stages follow each other), so the curves show the whole history.
@@ -74,7 +75,21 @@ def _timing_from_log(log: Path, steps: int) -> dict:
             "source": "train.log (checkpoint before the end of the run)"}
 
 
-def ship(run_dir, name: str, model: str | None = None, results: str | None = None) -> Path:
+def _out_of(command: str) -> str | None:
+    """The ``--out`` directory of a recorded ``colav train`` command."""
+    parts = command.split()
+    return parts[parts.index("--out") + 1] if "--out" in parts[:-1] else None
+
+
+def ship(run_dir, name: str, model: str | None = None, results: str | None = None,
+         previous: str | None = None) -> Path:
+    """Export ``run_dir`` (its final model, or the checkpoint ``model``) as agent ``name``.
+
+    ``previous`` (a shipped agent name or directory) is the stage this run continued; it
+    defaults to the run's ``init_policy``. A run warm-started with ``init_model`` names its
+    previous stage here, so that its history and a reproducible command (``--init-model``
+    pointing at the previous stage's ``--out``) are recorded.
+    """
     run = Path(run_dir)
     full = json.loads((run / "config.json").read_text())
     tr = full["train"]
@@ -89,13 +104,21 @@ def ship(run_dir, name: str, model: str | None = None, results: str | None = Non
         timing = [_timing_from_log(run / "train.log", steps)]
     # The learning rate is constant, so the checkpoint at `steps` of a longer run is the final
     # model of a run with --steps = steps (same seed, same vec-env layout).
-    command = f"colav train --reward {tr['reward']} --out runs/{name} --seed {tr['seed']} "
+    previous = previous or tr.get("init_policy")
+    stages, t0 = _previous_stages(previous)
+    outs = [_out_of(s["meta"].get("command", "")) for s in stages]
+    out_dir = f"runs/{name}" if f"runs/{name}" not in outs else f"runs/{name}-stage{len(stages) + 1}"
+    command = f"colav train --reward {tr['reward']} --out {out_dir} --seed {tr['seed']} "
     if tr["env_id"] != "colav/MovingObstacles-v0":
         command += f"--env {tr['env_id']} "
     if tr.get("init_policy"):
         command += f"--init-policy {tr['init_policy']} --init-log-std {tr['init_log_std']:g} "
         if tr.get("init_thrust_scale", 1.0) != 1.0:
             command += f"--init-thrust-scale {tr['init_thrust_scale']:g} "
+    if tr.get("init_model"):
+        prev_out = outs[-1] if outs and outs[-1] else None
+        command += "--init-model " + (f"{prev_out}/final_model.zip " if prev_out
+                                      else f"{tr['init_model']} ")
     command += f"--steps {steps} --hyperparams {Path(tr['hyperparams']).stem}"
     if tr.get("env_kwargs"):
         command += f" --env-kwargs '{json.dumps(tr['env_kwargs'], sort_keys=True)}'"
@@ -112,7 +135,6 @@ def ship(run_dir, name: str, model: str | None = None, results: str | None = Non
     if results:
         meta["evaluation"] = json.loads(Path(results).read_text())
     out = AGENT_DIR / name
-    stages, t0 = _previous_stages(tr.get("init_policy"))
     if stages:
         meta["previous_stages"] = [s["meta"] for s in stages]
     export_model(model_path, out, meta)
@@ -145,8 +167,11 @@ def main() -> None:
     ap.add_argument("name")
     ap.add_argument("--model", help="model zip (default RUN/final_model.zip)")
     ap.add_argument("--results", help="JSON file with evaluation results to embed")
+    ap.add_argument("--previous", metavar="AGENT",
+                    help="shipped agent (name or directory) this run continued; needed for a "
+                         "run warm-started with --init-model (default: the run's init_policy)")
     args = ap.parse_args()
-    print(ship(args.run_dir, args.name, args.model, args.results))
+    print(ship(args.run_dir, args.name, args.model, args.results, args.previous))
 
 
 if __name__ == "__main__":
