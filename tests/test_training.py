@@ -318,3 +318,15 @@ def test_init_model_errors(tiny, tmp_path):
     run = train(cfg_for(big, seed=1), tmp_path / "r2")
     with pytest.raises(ConfigError, match="does not match"):
         train(cfg_for(tiny, init_model=str(run / "final_model.zip")), tmp_path / "r3")
+
+
+def test_resume_extends_a_finished_run(tiny, tmp_path):
+    run = train(cfg_for(tiny, seed=4), tmp_path / "run")
+    assert PPO.load(run / "final_model.zip").num_timesteps == 512
+    with pytest.raises(ConfigError, match="only be extended"):
+        resume(run, 256)
+    resume(run, 1024)
+    assert PPO.load(run / "final_model.zip").num_timesteps == 1024
+    assert json.loads((run / "config.json").read_text())["train"]["total_timesteps"] == 1024
+    timing = json.loads((run / "timing.json").read_text())["segments"]
+    assert [s["steps_end"] for s in timing] == [512, 1024]

@@ -10,7 +10,7 @@ def _run(args) -> int:
     from colav.training import TrainConfig, resume, train
 
     if args.resume:
-        run = resume(args.resume)
+        run = resume(args.resume, args.steps)
     else:
         if not args.out:
             raise SystemExit("colav train: --out RUN_DIR is required (or --resume RUN_DIR)")
@@ -49,7 +49,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--hyperparams", default="thesis",
                    help="named set (thesis, fast) or path to an rl-zoo3 style YAML")
     p.add_argument("--steps", type=int, default=None,
-                   help="total env steps (default: n_timesteps of the hyperparameter set)")
+                   help="total env steps (default: n_timesteps of the hyperparameter set); with "
+                        "--resume, a larger total extends the run")
     p.add_argument("--n-envs", type=int, default=None, help="parallel envs (default: set's)")
     p.add_argument("--vec-env", default="auto", choices=["auto", "grouped", "subproc", "dummy"],
                    help="vectorisation: grouped = one worker process per core running several "

@@ -212,11 +212,14 @@ def train(cfg: TrainConfig, out_dir) -> Path:
     return run_dir
 
 
-def resume(run_dir) -> Path:
+def resume(run_dir, total_timesteps: int | None = None) -> Path:
     """Continue the run in ``run_dir`` from its latest checkpoint to its total_timesteps.
 
     The checkpoint restores the policy, the optimizer state and the step counter. Training
-    steps after that checkpoint (at most one checkpoint interval) are redone.
+    steps after that checkpoint (at most one checkpoint interval) are redone. A larger
+    ``total_timesteps`` extends the run (written to its config.json); the env workers are
+    re-seeded at the resume step, so an extended run is not bit-identical to one started
+    with the larger budget.
     """
     run_dir = Path(run_dir)
     cfg_path = run_dir / "config.json"
@@ -224,6 +227,13 @@ def resume(run_dir) -> Path:
         raise FileNotFoundError(f"{run_dir} is not a colav run directory (no config.json)")
     full = json.loads(cfg_path.read_text())
     tc = dict(full["train"])
+    if total_timesteps is not None:
+        if int(total_timesteps) < int(tc["total_timesteps"]):
+            raise ConfigError(f"--steps {total_timesteps} is below the run's total "
+                              f"{tc['total_timesteps']}; a run can only be extended")
+        tc["total_timesteps"] = int(total_timesteps)
+        full["train"] = tc
+        cfg_path.write_text(json.dumps(full, indent=2, default=str))
     cfg = TrainConfig(**tc)
     ckpt = latest_checkpoint(run_dir)
     if ckpt is None:
