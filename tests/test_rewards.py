@@ -440,6 +440,15 @@ def test_cri_in_unit_interval_and_hot_path_matches(own, ships):
     assert np.allclose(gated.cri, comp.cri * np.sqrt(comp.u_dcpa * comp.u_tcpa))
     _, r_gated, _ = RiskReward(risk={"cpa_gate": True}).colav_terms(tr)
     assert r_gated == pytest.approx(-10.0 * float(np.sum(gated.cri[detected])), abs=1e-9)
+    # gate_range=False: the range term alpha_R u_R stays ungated, in both code paths.
+    cfg = RiskConfig(cpa_gate=True, gate_range=False)
+    part = rk.ship_risk((0.0, 0.0), rk.own_velocity(psi, u, v), psi, w.ships.position,
+                        w.ships.velocity, L_PP, cfg)
+    g = np.sqrt(comp.u_dcpa * comp.u_tcpa)
+    raw = 0.3 * g + 0.2 * comp.u_bearing + 0.3 * comp.u_range + 0.2 * comp.u_velocity
+    assert np.allclose(part.cri, np.maximum(0.0, raw * g + 0.3 * comp.u_range * (1 - g)))
+    _, r_part, _ = RiskReward(risk={"cpa_gate": True, "gate_range": False}).colav_terms(tr)
+    assert r_part == pytest.approx(-10.0 * float(np.sum(part.cri[detected])), abs=1e-9)
 
 
 @settings(max_examples=150, deadline=None)
@@ -612,3 +621,16 @@ def test_cpa_gate_by_hand():
     assert comp.cri[0] == pytest.approx(raw * math.sqrt(ud * ut))
     with pytest.raises(ConfigError, match="cpa_gate"):
         RiskConfig(cpa_gate="yes")
+
+
+def test_ungated_range_term_by_hand():
+    # Memberships given directly; Table 3.5.1 weights 0.3 / 0.2 / 0.3 / 0.2.
+    part = RiskConfig(cpa_gate=True, gate_range=False)
+    # No CPA risk (g = 0): only alpha_R u_R is left, 0.3 * 1.
+    assert rk.cri(0.0, 0.0, 0.5, 1.0, 0.5, part) == pytest.approx(0.3)
+    assert rk.cri(0.0, 0.0, 0.5, 1.0, 0.5, RiskConfig(cpa_gate=True)) == 0.0
+    # g = 0.5: raw = 0.15 + 0.1 + 0.3 + 0.1 = 0.65; gated 0.325; range ungated 0.325 + 0.15.
+    assert rk.cri(0.5, 0.5, 0.5, 1.0, 0.5, RiskConfig(cpa_gate=True)) == pytest.approx(0.325)
+    assert rk.cri(0.5, 0.5, 0.5, 1.0, 0.5, part) == pytest.approx(0.475)
+    with pytest.raises(ConfigError, match="gate_range"):
+        RiskConfig(gate_range=1)

@@ -111,6 +111,10 @@ class RiskConfig:
     Eq. 3.5.13. Without it a ship inside the sensor range adds alpha_theta u_theta + alpha_V u_V
     (up to 0.4, i.e. a penalty of 4 per step) even when its CPA is far outside d_U, so an agent
     is paid to keep every ship beyond sensor range (docs/rewards.md, docs/agents.md)."""
+    gate_range: bool = True
+    """With ``cpa_gate``: gate the range term alpha_R u_R too [bool]. False leaves it ungated, so a
+    ship within R_U costs up to beta_CRI alpha_R per step whatever its CPA. Source: colav
+    experiment (docs/agents.md, session 4)."""
     lam_source: str = "prioritisation"
     """Weighting lambda of Eq. 3.5.1 [-]: "prioritisation" = min lambda_i of Eq. 3.4.10 over the
     target-ship rays (RewardConfig.lam if none), "fixed" = RewardConfig.lam. Source: colav reading
@@ -119,7 +123,7 @@ class RiskConfig:
     def __post_init__(self):
         for f in self.__dataclass_fields__:
             v = getattr(self, f)
-            if f in ("lam_source", "l_pp", "cpa_gate"):
+            if f in ("lam_source", "l_pp", "cpa_gate", "gate_range"):
                 continue
             if not (isinstance(v, int | float) and math.isfinite(v)):
                 raise ConfigError(f"RiskConfig.{f} must be a finite number, got {v!r}")
@@ -138,6 +142,9 @@ class RiskConfig:
                               f"got {alphas}")
         if not isinstance(self.cpa_gate, bool):
             raise ConfigError(f"RiskConfig.cpa_gate must be true or false, got {self.cpa_gate!r}")
+        if not isinstance(self.gate_range, bool):
+            raise ConfigError(f"RiskConfig.gate_range must be true or false, got "
+                              f"{self.gate_range!r}")
         if self.lam_source not in ("prioritisation", "fixed"):
             raise ConfigError("RiskConfig.lam_source must be 'prioritisation' or 'fixed'")
 
@@ -272,6 +279,8 @@ def cri(ud, ut, uth, ur, uv, cfg: RiskConfig = DEFAULT):
            + cfg.alpha_v * np.asarray(uv))
     if cfg.cpa_gate:
         val = val * g
+        if not cfg.gate_range:
+            val = val + cfg.alpha_r * np.asarray(ur) * (1.0 - g)
     return np.maximum(0.0, val)
 
 
@@ -390,6 +399,8 @@ class _ScalarCRI:
                + cfg.alpha_v * uv)                          # Eq. 3.5.13
         if cfg.cpa_gate:
             val *= g
+            if not cfg.gate_range:
+                val += cfg.alpha_r * ur * (1.0 - g)
         return val if val > 0.0 else 0.0
 
 
