@@ -152,6 +152,15 @@ def warm_start(model: PPO, init_policy: str, log_std: float,
         pol.log_std.fill_(float(log_std))
 
 
+def _init_model_path(init_model: str) -> Path:
+    """``init_model`` as a Path; :class:`~colav.config.ConfigError` if it is not a file."""
+    path = Path(init_model)
+    if not path.is_file():
+        raise ConfigError(f"init_model {init_model!r}: no such file (expected an SB3 PPO .zip, "
+                          f"e.g. RUN/final_model.zip or RUN/checkpoints/ckpt_N.zip)")
+    return path
+
+
 def warm_start_model(model: PPO, init_model: str) -> None:
     """Copy the whole policy (actor, critic, action log std) of the SB3 PPO checkpoint
     ``init_model`` into ``model``; the optimizer keeps its fresh state.
@@ -159,15 +168,11 @@ def warm_start_model(model: PPO, init_model: str) -> None:
     Raises :class:`~colav.config.ConfigError` when the file is missing or its network does not
     match the model's (e.g. another ``policy_kwargs``).
     """
-    path = Path(init_model)
-    if not path.is_file():
-        raise ConfigError(f"init_model {init_model!r}: no such file (expected an SB3 PPO .zip, "
-                          f"e.g. RUN/final_model.zip or RUN/checkpoints/ckpt_N.zip)")
-    src = PPO.load(path, device="cpu").policy.state_dict()
+    src = PPO.load(_init_model_path(init_model), device="cpu").policy.state_dict()
     dst = model.policy.state_dict()
-    if set(src) != set(dst) or any(src[k].shape != dst[k].shape for k in dst):
-        diff = sorted(k for k in set(src) | set(dst)
-                      if k not in src or k not in dst or src[k].shape != dst[k].shape)
+    diff = sorted(k for k in set(src) | set(dst)
+                  if k not in src or k not in dst or src[k].shape != dst[k].shape)
+    if diff:
         raise ConfigError(f"init_model {init_model!r}: network does not match the model's "
                           f"(parameters {', '.join(diff[:6])})")
     model.policy.load_state_dict(src)
@@ -178,9 +183,8 @@ def train(cfg: TrainConfig, out_dir) -> Path:
     run_dir = Path(out_dir)
     if cfg.init_policy is not None and cfg.init_model is not None:
         raise ConfigError("init_policy and init_model are exclusive: give one warm start")
-    if cfg.init_model is not None and not Path(cfg.init_model).is_file():
-        raise ConfigError(f"init_model {cfg.init_model!r}: no such file (expected an SB3 PPO "
-                          f".zip, e.g. RUN/final_model.zip or RUN/checkpoints/ckpt_N.zip)")
+    if cfg.init_model is not None:
+        _init_model_path(cfg.init_model)  # fail before anything is written
     if (run_dir / "config.json").exists():
         raise FileExistsError(f"{run_dir} already holds a run; use resume() / --resume, or "
                               f"choose another --out")
