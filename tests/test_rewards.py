@@ -216,16 +216,13 @@ def test_static_penalty_eq_3_4_5_by_hand():
     assert r_stat == pytest.approx(expected)
 
 
-def test_dynamic_penalty_eq_3_4_9_and_lambda_by_hand():
-    psi = 0.3
-    v = (3.0, -4.0)
-    rays = {95: 400.0, 96: 390.0, 97: 395.0, 20: 900.0}                 # starboard bow + port
-    hits = {i: (d, 0 if i < 50 else 1, v) for i, d in rays.items()}
-    scan = scan_with(hits)
+def hand_dynamic(scan, psi):
+    """Eq. 3.4.9 written out ray by ray (Table 3.4.1): (r_colav,dyn, [lambda_i])."""
     num, lams = 0.0, []
-    for i, x in rays.items():
-        th = THETA[i]
-        vy = -(3.0 * math.cos(psi + th) + -4.0 * math.sin(psi + th))
+    for i in np.flatnonzero(scan.moving):
+        x, th = scan.distance[i], THETA[i]
+        vn, ve = scan.velocity[i]
+        vy = -(vn * math.cos(psi + th) + ve * math.sin(psi + th))
         if 0 <= th < D(112.5):
             zx, zv = 0.007, (0.004 if vy >= 0 else 0.05)
         elif -D(112.5) <= th < 0:
@@ -236,7 +233,16 @@ def test_dynamic_penalty_eq_3_4_9_and_lambda_by_hand():
         lams.append(lam)
         num += 75 * (1 - lam) / (1 + math.exp(abs(th))) * math.exp((zv * vy / 10 - zx) * x)
     den = sum(1 / (1 + math.exp(abs(t))) for t in THETA)
-    expected = -num / den
+    return -num / den, lams
+
+
+def test_dynamic_penalty_eq_3_4_9_and_lambda_by_hand():
+    psi = 0.3
+    v = (3.0, -4.0)
+    rays = {95: 400.0, 96: 390.0, 97: 395.0, 20: 900.0}                 # starboard bow + port
+    hits = {i: (d, 0 if i < 50 else 1, v) for i, d in rays.items()}
+    scan = scan_with(hits)
+    expected, lams = hand_dynamic(scan, psi)
     vy_all = ql.ray_vy(psi, THETA, scan.velocity)
     assert ql.dynamic_penalty(scan.distance, THETA, vy_all, scan.moving) == \
         pytest.approx(expected)
@@ -244,6 +250,32 @@ def test_dynamic_penalty_eq_3_4_9_and_lambda_by_hand():
     assert r_stat == 0.0
     assert r_dyn == pytest.approx(expected)
     assert lam == pytest.approx(min(lams))
+
+
+def test_risk_proximity_term_by_hand():
+    """RiskConfig.proximity adds w_P times Eq. 3.4.9 to the CRI penalty of Eq. 3.5.3."""
+    own = VesselState(0.0, 0.0, 0.2, 6.0, 0.0, 0.0)
+    # One ship 350 m off the starboard bow crossing, one 800 m to port and receding.
+    tr = transition(make_world(own, ships=[(300.0, 180.0, -1.6, 6.0), (200.0, -780.0, 3.0, 5.0)]))
+    assert tr.scan.moving.any()
+    prox, lams = hand_dynamic(tr.scan, own.psi)
+    assert prox < -0.01                                  # the ships are close enough to count
+    base = RiskReward(risk={"beta_cri": 2.0, "cpa_gate": True})
+    with_p = RiskReward(risk={"beta_cri": 2.0, "cpa_gate": True, "proximity": 0.7})
+    s0, d0, l0 = base.colav_terms(tr)
+    s1, d1, l1 = with_p.colav_terms(tr)
+    assert (s1, l1) == (s0, l0)
+    assert l1 == pytest.approx(min(lams))
+    assert d1 == pytest.approx(d0 + 0.7 * prox, rel=1e-9)
+    # Same with the fixed lambda (target_rays is then computed by the proximity term itself).
+    fixed = {"beta_cri": 2.0, "cpa_gate": True, "lam_source": "fixed"}
+    d2 = RiskReward(risk={**fixed, "proximity": 0.7}).colav_terms(tr)[1]
+    assert d2 == pytest.approx(RiskReward(risk=fixed).colav_terms(tr)[1] + 0.7 * prox, rel=1e-9)
+    # No target ship detected: nothing added.
+    empty = transition(make_world(own))
+    assert with_p.colav_terms(empty) == base.colav_terms(empty)
+    with pytest.raises(ConfigError, match="proximity"):
+        RiskConfig(proximity=-1.0)
 
 
 def test_lambda_without_target_is_config_lam():

@@ -281,7 +281,7 @@ class _RayTables:
 
 
 class ScanFeatures:
-    """Helpers shared by the qualitative and the risk design (static term and lambda)."""
+    """Helpers shared by the qualitative and the risk design (static, dynamic term and lambda)."""
 
     def __init__(self, cfg: QualitativeConfig):
         self.cfg = cfg
@@ -325,6 +325,17 @@ class ScanFeatures:
         lam = 1.0 / (1.0 + np.exp(a - g * x))          # Eq. 3.4.10-3.4.12
         return idx, x, vy, neg, lam
 
+    def dynamic(self, tab: _RayTables, scan, psi: float, rays=None) -> float:
+        """Eq. 3.4.9 (0 when no ray returns a target ship); ``rays`` = target_rays(...) if known."""
+        if rays is None:
+            rays = self.target_rays(tab, scan, psi)
+            if rays is None:
+                return 0.0
+        idx, x, vy, neg, lam = rays
+        zv = np.where(neg, tab.zeta_v_neg[idx], tab.zeta_v_pos[idx])
+        raw = np.exp((zv * vy - tab.zeta_x[idx]) * x)  # Eq. 3.4.7 / alpha_x in dynamic_coef
+        return -float(np.dot(tab.dynamic_coef[idx] * (1.0 - lam), raw))
+
 
 class QualitativeReward(RewardDesign):
     """Thesis §3.4 qualitative COLREG reward (see the module docstring).
@@ -355,8 +366,4 @@ class QualitativeReward(RewardDesign):
         rays = f.target_rays(tab, scan, tr.state.psi)
         if rays is None:
             return r_stat, 0.0, self.config.lam
-        idx, x, vy, neg, lam = rays
-        zv = np.where(neg, tab.zeta_v_neg[idx], tab.zeta_v_pos[idx])
-        raw = np.exp((zv * vy - tab.zeta_x[idx]) * x)  # Eq. 3.4.7 / alpha_x in dynamic_coef
-        r_dyn = -float(np.dot(tab.dynamic_coef[idx] * (1.0 - lam), raw))  # Eq. 3.4.9
-        return r_stat, r_dyn, float(lam.min())
+        return r_stat, f.dynamic(tab, scan, tr.state.psi, rays), float(rays[4].min())

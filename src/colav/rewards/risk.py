@@ -115,6 +115,11 @@ class RiskConfig:
     """With ``cpa_gate``: gate the range term alpha_R u_R too [bool]. False leaves it ungated, so a
     ship within R_U costs up to beta_CRI alpha_R per step whatever its CPA. Source: colav
     experiment (docs/agents.md, session 4)."""
+    proximity: float = 0.0
+    """Weight w_P of a proximity term added to r_colav,dyn [-]: w_P times the qualitative design's
+    dynamic penalty (Eq. 3.4.9 with the Table 3.4.1 constants of ``qualitative``), so a target
+    ship costs by its distance and bearing whatever its CPA. Source: colav option, 0 = thesis
+    Eq. 3.5.3 (docs/rewards.md, docs/agents.md session 5)."""
     lam_source: str = "prioritisation"
     """Weighting lambda of Eq. 3.5.1 [-]: "prioritisation" = min lambda_i of Eq. 3.4.10 over the
     target-ship rays (RewardConfig.lam if none), "fixed" = RewardConfig.lam. Source: colav reading
@@ -127,6 +132,8 @@ class RiskConfig:
                 continue
             if not (isinstance(v, int | float) and math.isfinite(v)):
                 raise ConfigError(f"RiskConfig.{f} must be a finite number, got {v!r}")
+        if self.proximity < 0:
+            raise ConfigError(f"RiskConfig.proximity must be >= 0, got {self.proximity!r}")
         if self.l_pp is not None and not (math.isfinite(self.l_pp) and self.l_pp > 0):
             raise ConfigError("RiskConfig.l_pp must be positive or None")
         if not 0 < self.d_l < self.d_u:
@@ -461,8 +468,12 @@ class RiskReward(RewardDesign):
             total += self._cri(pos[k, 0] - s.x, pos[k, 1] - s.y, vel[k, 0], vel[k, 1], on, oe,
                                s.psi, r_l, r_u)
         r_dyn = -self.risk.beta_cri * total                  # Eq. 3.5.3
+        rays = None
         if self.risk.lam_source == "fixed":
             lam = self.config.lam
         else:
-            lam = float(f.target_rays(tab, tr.scan, tr.state.psi)[4].min())
+            rays = f.target_rays(tab, scan, s.psi)
+            lam = float(rays[4].min())
+        if self.risk.proximity > 0.0:                        # colav option (RiskConfig.proximity)
+            r_dyn += self.risk.proximity * f.dynamic(tab, scan, s.psi, rays)
         return r_stat, r_dyn, lam
