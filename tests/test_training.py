@@ -268,7 +268,18 @@ def test_ship_a_checkpoint_of_a_stopped_run(tiny, tmp_path, monkeypatch, stopped
     assert steps < 512
     out = ship_mod.ship(run, "b", model=str(ck))
     meta = json.loads((out / "agent.json").read_text())
-    assert f"--steps {steps} " in meta["command"]
+    # The checkpoint at 256 steps is written at the last step of rollout 2 (2 envs x 64 steps),
+    # before its update: the run that ends with these weights has 1 update, --steps 128.
+    assert "--steps 128 " in meta["command"]
+    assert meta["training"]["steps"] == 128 and meta["training"]["steps_collected"] == steps
+    if not stopped:  # the recorded --steps reproduces the shipped weights exactly
+        again = train(cfg_for(tiny, seed=3, env_kwargs=kwargs, total_timesteps=128),
+                      tmp_path / "again")
+        a = PPO.load(again / "final_model.zip").policy.state_dict()
+        b = PPO.load(ck).policy.state_dict()
+        assert all(np.array_equal(a[k].numpy(), b[k].numpy()) for k in a)
+        c = PPO.load(ckpts[1]).policy.state_dict()  # and a later checkpoint differs
+        assert not all(np.array_equal(a[k].numpy(), c[k].numpy()) for k in a)
     assert json.loads(meta["command"].split("--env-kwargs ")[1].strip("'")) == kwargs
     seg = meta["training"]["segments"][0]
     assert seg["source"].startswith("train.log") and seg["steps_end"] == steps

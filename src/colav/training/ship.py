@@ -96,14 +96,19 @@ def ship(run_dir, name: str, model: str | None = None, results: str | None = Non
     model_path = Path(model) if model else run / "final_model.zip"
     from stable_baselines3 import PPO
 
-    steps = int(PPO.load(model_path, device="cpu").num_timesteps)
+    loaded = PPO.load(model_path, device="cpu")
+    steps = int(loaded.num_timesteps)
+    # Steps whose rollouts have shaped these weights: a checkpoint is written during a rollout
+    # (or at its last step, before its update), so the run that ends with exactly these weights
+    # is the one with --steps = (PPO updates done) x (n_steps x n_envs), not --steps = steps.
+    learned = loaded._n_updates // loaded.n_epochs * loaded.n_steps * loaded.n_envs
     timing_file = run / "timing.json"
     timing = json.loads(timing_file.read_text())["segments"] if timing_file.exists() else []
     if not timing or timing[-1]["steps_end"] != steps:
         # a checkpoint of a run that went on (or was stopped): the train.log line at that step
         timing = [_timing_from_log(run / "train.log", steps)]
-    # The learning rate is constant, so the checkpoint at `steps` of a longer run is the final
-    # model of a run with --steps = steps (same seed, same vec-env layout).
+    # The learning rate is constant, so the checkpoint of a longer run is the final model of a
+    # run with --steps = learned (same seed, same vec-env layout).
     previous = previous or tr.get("init_policy")
     stages, t0 = _previous_stages(previous)
     outs = [_out_of(s["meta"].get("command", "")) for s in stages]
@@ -119,13 +124,13 @@ def ship(run_dir, name: str, model: str | None = None, results: str | None = Non
         prev_out = outs[-1] if outs and outs[-1] else None
         command += "--init-model " + (f"{prev_out}/final_model.zip " if prev_out
                                       else f"{tr['init_model']} ")
-    command += f"--steps {steps} --hyperparams {Path(tr['hyperparams']).stem}"
+    command += f"--steps {learned} --hyperparams {Path(tr['hyperparams']).stem}"
     if tr.get("env_kwargs"):
         command += f" --env-kwargs '{json.dumps(tr['env_kwargs'], sort_keys=True)}'"
     meta = {
         "name": name, "reward": tr["reward"], "env_id": tr["env_id"], "command": command,
         "model_file": model_path.name,
-        "training": {"steps": steps,
+        "training": {"steps": learned, "steps_collected": steps,
                      "wall_time_h": round(sum(s["wall_s"] for s in timing) / 3600.0, 2),
                      "episodes": int(sum(s["episodes"] for s in timing)),
                      "segments": timing},
