@@ -120,7 +120,9 @@ def test_no_turn_is_penalised_on_rule14():
 def test_not_applicable_when_far():
     xy, psi = straight_own(T=100)
     v = judge_episode(kinematic_record(xy, psi, [0.0, 5000.0], 0.0, 10.0))[0]
-    assert not v.applicable and not v.compliant
+    # One meaning of "compliant": a ship never latched asked nothing of the own ship.
+    assert not v.applicable and v.compliant and not v.hard_violation
+    assert v.violations and not any(v.violations.values())
 
 
 def test_collision_scores_zero_and_flags():
@@ -147,12 +149,20 @@ def test_latched_classification_is_not_reevaluated():
 def test_delay_measures_action_range():
     xy, psi = turning_own(t_turn=60)
     v = judge_episode(kinematic_record(xy, psi, [2000.0, 0.0], math.pi, 5.0))[0]
-    # Latch at 1500 m (t = 33.3 s); the turn starts at t = 59 (range 2000 - 15 * 59 = 1115 m).
+    # Latch at the first sample (2000 m < r_stage2); the turn starts at t = 59 (range ~1115 m).
+    assert v.latch_time == 0.0 and v.latch_range == 2000.0
     assert v.manoeuvred and abs(v.action_time - 59.0) <= 1.0
     assert abs(v.action_range - (2000 - 15 * v.action_time)) < 20
     assert v.course_change_direction == "starboard" and abs(v.course_change - 35) < 0.5
-    expected = (v.latch_range - v.action_range) / (v.latch_range - v.cpa_distance)
+    # colav: absolute delay, 0 at r_early = 1500 m, 1 at r_stage3 = 1000 m.
+    p = get_preset("colav")
+    expected = (p.r_early - v.action_range) / (p.r_early - p.r_stage3)
+    assert 0.5 < expected < 1.0
     assert math.isclose(v.penalties["delay"], expected, rel_tol=1e-9)
+    # minne2017: Woerner's relative delay from the latch (2000 m, inside its 2500 m).
+    m = judge_episode(kinematic_record(xy, psi, [2000.0, 0.0], math.pi, 5.0), "minne2017")[0]
+    expected = (m.latch_range - m.action_range) / (m.latch_range - m.cpa_distance)
+    assert math.isclose(m.penalties["delay"], expected, rel_tol=1e-9)
 
 
 # -- invariance --------------------------------------------------------------------------------

@@ -70,7 +70,9 @@ def test_late_small_turn_scores_low_on_delay_and_apparent(scenario):
     _, early = run(scenario, "starboard_early")
     assert late.manoeuvred and early.manoeuvred
     assert late.scores["delay"] < 0.4 and late.scores["apparent"] < 0.3
-    assert early.scores["delay"] > 0.9 and early.scores["apparent"] == 1.0
+    # The early turn begins at 1450 m, 50 m inside the 1500 m start (colav's r_early): the
+    # absolute delay term costs it 50 / (1500 - 1000) = 0.1 at most.
+    assert early.scores["delay"] > 0.85 and early.scores["apparent"] == 1.0
     assert not late.compliant
 
 

@@ -148,20 +148,25 @@ class ReactiveTargetShips(TargetShips):
     """Target ships with a simple COLREG rule-based behaviour (option ``ts_behaviour="colreg"``).
 
     Each ship judges the situation *from its own bridge* when the OS comes within
-    ``r_stage2`` (the OS bearing from the TS is ``alpha``, the TS bearing from the OS ``beta``)
+    ``detect_range`` (the OS bearing from the TS is ``alpha``, the TS bearing from the OS ``beta``)
     and latches it. As give-way vessel (head-on, crossing with the OS on its starboard side,
     overtaking) it alters ``turn_deg`` to starboard once the range is below ``act_range`` and
     the no-action DCPA below ``safe_distance``; as stand-on vessel it keeps course and speed
-    until close quarters (``r_stage4``), then alters to starboard (rule 17(b)/(c)). When the
+    until close quarters (``close_quarters``), then alters to starboard (rule 17(b)/(c)). When the
     range opens (TCPA < 0) it returns to its original course. Course changes are rate limited
     (``turn_rate``); the speed is constant. The ship needs the world (for the OS state), so
     ``set_time`` moves forward step by step (Euler) and must be called with increasing times.
     """
 
     def __init__(self, *args, preset=None, turn_deg: float = 30.0, turn_rate: float = 1.0,
-                 act_range: float = 1200.0, safe_distance: float = 500.0, **kw):
+                 act_range: float = 1200.0, safe_distance: float = 500.0,
+                 detect_range: float = 1500.0, close_quarters: float = 300.0, **kw):
         self.world = None
         self.judge_preset = get_preset(preset)
+        # Own-bridge detection at the 1.5 km sensor range and close quarters at 300 m (30 s at
+        # 10 m/s): the ranges of the thesis sensor and the original colav preset, fixed here so
+        # that the traffic does not change when the judge's latch range does.
+        self.detect_range, self.close_quarters = float(detect_range), float(close_quarters)
         self.turn_deg, self.turn_rate = float(turn_deg), float(turn_rate)
         self.act_range, self.safe_distance = float(act_range), float(safe_distance)
         super().__init__(*args, **kw)
@@ -196,7 +201,7 @@ class ReactiveTargetShips(TargetShips):
                 rng = float(np.hypot(*rel))
                 ov = np.array(own.velocity)
                 tcpa, dcpa = cpa(rel, self.velocity[k] - ov, future=False)
-                if self.role[k] is None and rng <= p.r_stage2:
+                if self.role[k] is None and rng <= self.detect_range:
                     beta, alpha = enc.bearings(rel, own.psi, self.heading[k])
                     # From the TS's bridge: the OS is at bearing alpha, the TS at beta from it.
                     self.role[k] = enc.classify(float(alpha), float(beta), self.speed0[k],
@@ -205,7 +210,7 @@ class ReactiveTargetShips(TargetShips):
                 turn = math.radians(self.turn_deg)
                 if self.mode[k] == "keep" and self.role[k] is not None and risk:
                     give_way = self.role[k] in enc.GIVE_WAY and rng <= self.act_range
-                    close = self.role[k] in enc.STAND_ON and rng <= p.r_stage4
+                    close = self.role[k] in enc.STAND_ON and rng <= self.close_quarters
                     if give_way or close:
                         self.mode[k] = "avoid"
                         self.target_course[k] = self.course0[k] + turn

@@ -12,9 +12,9 @@ It is off unless the ``colreg`` reward option is given, so ``reward="qualitative
 Definition (per step, for every target ship ``k``)
 
 * **Latch.** When ship ``k`` first comes within :attr:`ColregTermConfig.latch_range` (the
-  sensor range, = the judge's stage-2 range) its situation is classified once, with the judge's
-  rules (:func:`colav.colregs.encounters.classify`, preset ``colav``), and kept for the rest of
-  the episode, as the judge does. Only ``head_on``, ``crossing_give_way`` and
+  sensor range, where the agent first sees the ship) its situation is classified once, with the
+  judge's rules (:func:`colav.colregs.encounters.classify`, preset ``colav``), and kept for the
+  rest of the episode. Only ``head_on``, ``crossing_give_way`` and
   ``crossing_stand_on`` are penalised.
 * **Head-on** (Rule 14: port to port). With the relative position :math:`p = p_{TS} - p_{OS}`
   and velocity :math:`w = v_{TS} - v_{OS}` (straight-line prediction from the current velocities)
@@ -59,7 +59,8 @@ class ColregTermConfig:
     separate the two sides (docs/agents.md landscape table)."""
     latch_range: float = 1500.0
     """Range at which a ship's situation is classified and latched [m]. Source: the sensor range
-    S_r (thesis Table 3.3.2) = the judge's r_stage2 (colav preset)."""
+    S_r (thesis Table 3.3.2), the range at which the agent can first see the ship (the judge
+    latches earlier, at its preset's r_stage2, from the recorded tracks)."""
     margin: float = 150.0
     """Passing distance m beyond which no penalty applies [m]: TS at least this far to port at the
     CPA (head-on), own ship at least this far astern of the TS (crossings). Source: colav choice,
