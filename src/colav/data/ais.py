@@ -93,6 +93,9 @@ class AISReports:
     """Vessel id -> ship type (as given by the source)."""
     source: str = ""
     fmt: str = ""
+    line: np.ndarray | None = None
+    """Line number of each report in the file (n,) int64 (the CSV header is line 1; for NMEA the
+    line of the sentence's last fragment), so that checks after loading can name the line."""
 
     def __len__(self) -> int:
         return len(self.t)
@@ -294,7 +297,7 @@ def load_ais(path, fmt: str = "auto") -> AISReports:
                                                              "length", "name", "type")}
     parse_t = _parse_dmy if fmt == "dma" else _parse_iso
     ids, ts, lats, lons, sogs, cogs, heads, lens = [], [], [], [], [], [], [], []
-    east, north = [], []
+    east, north, lines = [], [], []
     names, types = {}, {}
     ncol = len(header)
     for lineno, row in enumerate(rows, start=2):
@@ -335,6 +338,7 @@ def load_ais(path, fmt: str = "auto") -> AISReports:
         except ValueError as exc:
             raise AISFormatError(path, lineno, f, f"{exc} (value {row[hl.index(f)] if f in hl else ''!r})") from None
         ids.append(vid)
+        lines.append(lineno)
         ts.append(t)
         lats.append(la)
         lons.append(lo)
@@ -352,10 +356,10 @@ def load_ais(path, fmt: str = "auto") -> AISReports:
     if not has_ll:
         from colav.data.frames import latlon_to_utm  # noqa: F401  (frame documented above)
         lat, lon = _thesis_en_to_latlon(np.array(east), np.array(north))
-    return _finish(ids, ts, lat, lon, sogs, cogs, heads, lens, names, types, path, fmt)
+    return _finish(ids, ts, lat, lon, sogs, cogs, heads, lens, names, types, path, fmt, lines)
 
 
-def _finish(ids, ts, lat, lon, sogs, cogs, heads, lens, names, types, path, fmt):
+def _finish(ids, ts, lat, lon, sogs, cogs, heads, lens, names, types, path, fmt, lines=None):
     ids = np.array(ids, np.int64)
     ts = np.array(ts, float)
     order = np.lexsort((ts, ids))
@@ -363,7 +367,8 @@ def _finish(ids, ts, lat, lon, sogs, cogs, heads, lens, names, types, path, fmt)
     length = arr(lens)
     return AISReports(ids[order], ts[order], np.asarray(lat, float)[order],
                       np.asarray(lon, float)[order], arr(sogs), arr(cogs), arr(heads), length,
-                      names, types, str(path), fmt)
+                      names, types, str(path), fmt,
+                      None if lines is None else np.asarray(lines, np.int64)[order])
 
 
 def _thesis_en_to_latlon(e_rel, n_rel):
@@ -393,7 +398,7 @@ def _load_nmea(path: Path) -> AISReports:
         raise ImportError(f"reading raw NMEA AIS ({path}) needs the optional package pyais: "
                           f"pip install 'colav[ais]' (or pip install pyais)") from None
     ids, ts, lats, lons, sogs, cogs, heads, lens = [], [], [], [], [], [], [], []
-    names, types, static_len = {}, {}, {}
+    names, types, static_len, lines = {}, {}, {}, []
     pending: dict = {}
     with open(path, encoding="utf-8", errors="replace") as fh:
         for lineno, raw in enumerate(fh, start=1):
@@ -467,6 +472,7 @@ def _load_nmea(path: Path) -> AISReports:
                 continue  # position not available
             sog, cog, hdg = msg.get("speed"), msg.get("course"), msg.get("heading")
             ids.append(mmsi)
+            lines.append(lineno)
             ts.append(t)
             lats.append(float(la))
             lons.append(float(lo))
@@ -476,7 +482,7 @@ def _load_nmea(path: Path) -> AISReports:
             lens.append(math.nan)
     if not ids:
         raise AISFormatError(path, None, None, "no position reports")
-    rep = _finish(ids, ts, lats, lons, sogs, cogs, heads, lens, names, types, path, "nmea")
+    rep = _finish(ids, ts, lats, lons, sogs, cogs, heads, lens, names, types, path, "nmea", lines)
     for k, m in enumerate(rep.mmsi):
         if int(m) in static_len:
             rep.length[k] = static_len[int(m)]
