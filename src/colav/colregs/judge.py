@@ -553,7 +553,8 @@ def _verdict(s, p: ThresholdPreset, t, own, chi_u, speed, rate_chi, rate_u, v_os
     violations = {
         "collision": bool(collision),
         "near_miss": bool(d_safe < p.r_nm),
-        "starboard_to_starboard": bool(situation == enc.HEAD_ON and b_cpa > 0),
+        "starboard_to_starboard": bool(situation == enc.HEAD_ON and b_cpa > 0
+                                       and not collision),
         "crossed_ahead": bool(situation == enc.CROSSING_GIVE_WAY and crossed == "ahead"),
         "stand_on_port_turn": bool(situation == enc.CROSSING_STAND_ON
                                    and port_out >= p.port_turn_limit),
