@@ -57,8 +57,9 @@ def _write(path, rows, header=HEADER):
     return path
 
 
-def _cli_error(capsys, argv):
-    rc = main(["judge", *map(str, argv)])
+def _cli_error(capsys, tmp_path, argv):
+    # --out in tmp_path: a regression that wrote output must not write into the cwd
+    rc = main(["judge", *map(str, argv), "--out", str(tmp_path / "cli_out")])
     err = capsys.readouterr().err
     assert rc == 2
     lines = err.strip().splitlines()
@@ -167,7 +168,7 @@ def test_duplicate_time_names_line(tmp_path, capsys):
     rows = _head_on_rows()
     rows.insert(5, list(rows[4]))  # data rows 4 and 5 are lines 6 and 7
     path = _write(tmp_path / "dup.csv", rows)
-    msg = _cli_error(capsys, [path])
+    msg = _cli_error(capsys, tmp_path, [path])
     assert f"{path}, line 7, field 'timestamp'" in msg
     assert "repeats the time of its report on line 6" in msg and "111000111" in msg
 
@@ -178,7 +179,7 @@ def test_out_of_order_time_names_line(tmp_path, capsys):
     a, b = tgt[3], tgt[4]
     rows[a], rows[b] = rows[b], rows[a]
     path = _write(tmp_path / "order.csv", rows)
-    msg = _cli_error(capsys, [path])
+    msg = _cli_error(capsys, tmp_path, [path])
     assert f"{path}, line {b + 2}, field 'timestamp'" in msg
     assert f"is earlier than its report on line {a + 2}" in msg and "222000222" in msg
     # clean_tracks would have re-sorted silently; the library raises the same error
@@ -194,7 +195,7 @@ def test_missing_sog_cog_names_line_and_field(tmp_path, capsys, col, value):
     k = 150  # a target report: line 152
     rows[k][HEADER.index(col)] = value
     path = _write(tmp_path / "na.csv", rows)
-    msg = _cli_error(capsys, [path])
+    msg = _cli_error(capsys, tmp_path, [path])
     assert f"{path}, line {k + 2}, field {col!r}" in msg and "not available" in msg
 
 
@@ -203,7 +204,7 @@ def test_missing_lat_names_line_and_field(tmp_path, capsys, value, problem):
     rows = _head_on_rows()
     rows[9][HEADER.index("lat")] = value
     path = _write(tmp_path / "lat.csv", rows)
-    msg = _cli_error(capsys, [path])
+    msg = _cli_error(capsys, tmp_path, [path])
     assert f"{path}, line 11, field 'lat'" in msg and problem in msg
 
 
@@ -212,15 +213,15 @@ def test_earliest_bad_line_is_named(tmp_path, capsys):
     rows[150][HEADER.index("sog")] = ""  # line 152 (target)
     rows[30][HEADER.index("cog")] = ""  # line 32 (own ship)
     path = _write(tmp_path / "two.csv", rows)
-    assert f"{path}, line 32, field 'cog'" in _cli_error(capsys, [path])
+    assert f"{path}, line 32, field 'cog'" in _cli_error(capsys, tmp_path, [path])
 
 
 def test_missing_own_ship_lists_mmsis(tmp_path, capsys):
     path = _write(tmp_path / "ok.csv", _head_on_rows())
-    msg = _cli_error(capsys, [path, "--own", "999"])
+    msg = _cli_error(capsys, tmp_path, [path, "--own", "999"])
     assert f"{path}, field 'mmsi'" in msg and "999 is not in the file" in msg
     assert "111000111 (OWN), 222000222 (HEADON)" in msg
-    msg = _cli_error(capsys, [path, "--targets", "222000222,5"])
+    msg = _cli_error(capsys, tmp_path, [path, "--targets", "222000222,5"])
     assert "target MMSI 5 is not in the file" in msg
 
 
@@ -228,7 +229,7 @@ def test_single_report_ship_names_line(tmp_path, capsys):
     rows = _head_on_rows() + _ship(444000444, "ONCE", 0.0, 900.0, 0.0, 5.0, [30])
     path = _write(tmp_path / "single.csv", rows)
     n = len(rows) + 1
-    msg = _cli_error(capsys, [path])
+    msg = _cli_error(capsys, tmp_path, [path])
     assert f"{path}, line {n}, field 'mmsi'" in msg and "444000444 has a single report" in msg
     # leaving it out with --targets judges the rest
     assert main(["judge", str(path), "--targets", "222000222", "--no-figures",
@@ -239,11 +240,11 @@ def test_malformed_row_and_unknown_preset(tmp_path, capsys):
     rows = _head_on_rows()
     rows[2] = rows[2][:5]
     path = _write(tmp_path / "short.csv", rows)
-    assert f"{path}, line 4: 5 fields, header has 11" in _cli_error(capsys, [path])
+    assert f"{path}, line 4: 5 fields, header has 11" in _cli_error(capsys, tmp_path, [path])
     good = _write(tmp_path / "ok.csv", _head_on_rows())
-    msg = _cli_error(capsys, [good, "--preset", "nope"])
+    msg = _cli_error(capsys, tmp_path, [good, "--preset", "nope"])
     assert "unknown COLREG preset 'nope'" in msg and "colav" in msg
-    assert "not found" in _cli_error(capsys, [tmp_path / "missing.csv"])
+    assert "not found" in _cli_error(capsys, tmp_path, [tmp_path / "missing.csv"])
 
 
 def test_help_explains_itself(capsys):
