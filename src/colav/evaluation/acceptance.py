@@ -11,7 +11,8 @@ policy, seeds disjoint from training (training uses seed + rank at reset only, s
 3. Trondheim, Orland-Agdenes, Froan (20 episodes each, synthetic traffic): success, collision,
    grounding, next to the ``los-path`` baseline.
 
-Writes ``results.json`` and ``results.md`` into DIR.
+Writes ``results.json`` and ``results.md`` into DIR. ``--only colreg`` runs part 2 alone (the
+part that depends on the COLREG judge: re-judging after a judge change needs nothing else).
 """
 
 from __future__ import annotations
@@ -25,8 +26,11 @@ SYNTHETIC = ("Traffic in Trondheim, Orland-Agdenes and Froan is synthetic (model
              "AIS). Map data (c) OpenStreetMap contributors (ODbL).")
 
 
+PARTS = ("training", "colreg", "real")
+
+
 def run_acceptance(policy: str, out_dir, train_episodes: int = 200, colreg_episodes: int = 100,
-                   real_episodes: int = 20, baselines: bool = True) -> dict:
+                   real_episodes: int = 20, baselines: bool = True, parts=PARTS) -> dict:
     from colav.evaluation.colreg_harness import run_colreg_tests
     from colav.evaluation.evaluate import evaluate
 
@@ -40,10 +44,14 @@ def run_acceptance(policy: str, out_dir, train_episodes: int = 200, colreg_episo
         return {"episodes": train_episodes, "success_rate": s["success_rate"],
                 "collision_rate": s["collision_rate"], "mean_progress": s["mean_progress"]}
 
-    res["training_distribution"] = train_dist(policy)
-    if baselines:
-        res["training_distribution_los"] = train_dist("los")
-    print("training distribution:", res["training_distribution"], flush=True)
+    unknown = set(parts) - set(PARTS)
+    if unknown:
+        raise ValueError(f"unknown acceptance part(s) {sorted(unknown)}; valid: {list(PARTS)}")
+    if "training" in parts:
+        res["training_distribution"] = train_dist(policy)
+        if baselines:
+            res["training_distribution_los"] = train_dist("los")
+        print("training distribution:", res["training_distribution"], flush=True)
 
     def colreg(pol):
         r = run_colreg_tests(pol, scenarios="all", episodes=colreg_episodes, seed=TRAIN_SEED,
@@ -53,10 +61,11 @@ def run_acceptance(policy: str, out_dir, train_episodes: int = 200, colreg_episo
                                    "collision", "colreg_score_mean", "clearance_mean",
                                    "real_risk")} for row in r.table}
 
-    res["colreg"] = colreg(policy)
-    if baselines:
-        res["colreg_hold_course"] = colreg("hold_course")
-    print("colreg:", json.dumps(res["colreg"], indent=1), flush=True)
+    if "colreg" in parts:
+        res["colreg"] = colreg(policy)
+        if baselines:
+            res["colreg_hold_course"] = colreg("hold_course")
+        print("colreg:", json.dumps(res["colreg"], indent=1), flush=True)
 
     def real(pol):
         out_r = {}
@@ -67,10 +76,11 @@ def run_acceptance(policy: str, out_dir, train_episodes: int = 200, colreg_episo
                                            "grounding_rate", "mean_progress")}
         return out_r
 
-    res["real_world"] = real(policy)
-    if baselines:
-        res["real_world_los_path"] = real("los-path")
-    print("real world:", res["real_world"], flush=True)
+    if "real" in parts:
+        res["real_world"] = real(policy)
+        if baselines:
+            res["real_world_los_path"] = real("los-path")
+        print("real world:", res["real_world"], flush=True)
     (out / "results.json").write_text(json.dumps(res, indent=2, default=float))
     (out / "results.md").write_text(to_markdown(res))
     return res
@@ -78,19 +88,23 @@ def run_acceptance(policy: str, out_dir, train_episodes: int = 200, colreg_episo
 
 def to_markdown(res: dict) -> str:
     pol = res["policy"]
-    td, tl = res["training_distribution"], res.get("training_distribution_los")
-    lines = [f"## Acceptance results: `{pol}`", "",
-             "Training distribution (`colav/MovingObstacles-v0`, fresh seeds):", "",
-             "| policy | episodes | success | collisions | mean progress |", "|---|---|---|---|---|",
-             f"| {pol} | {td['episodes']} | {100 * td['success_rate']:.1f} % | "
-             f"{100 * td['collision_rate']:.1f} % | {td['mean_progress']:.2f} |"]
+    lines = [f"## Acceptance results: `{pol}`", ""]
+    td, tl = res.get("training_distribution"), res.get("training_distribution_los")
+    if td:
+        lines += ["Training distribution (`colav/MovingObstacles-v0`, fresh seeds):", "",
+                  "| policy | episodes | success | collisions | mean progress |",
+                  "|---|---|---|---|---|",
+                  f"| {pol} | {td['episodes']} | {100 * td['success_rate']:.1f} % | "
+                  f"{100 * td['collision_rate']:.1f} % | {td['mean_progress']:.2f} |"]
     if tl:
         lines.append(f"| LOS baseline | {tl['episodes']} | {100 * tl['success_rate']:.1f} % | "
                      f"{100 * tl['collision_rate']:.1f} % | {tl['mean_progress']:.2f} |")
-    lines += ["", "COLREG suite (±5° variation):", "",
-              "| scenario | policy | n | thesis criterion | COLREG compliance | hard violations |"
-              " collisions | mean COLREG score |", "|---|---|---|---|---|---|---|---|"]
-    for sc, r in res["colreg"].items():
+    if "colreg" in res:
+        lines += ["", "COLREG suite (±5° variation):", "",
+                  "| scenario | policy | n | thesis criterion | COLREG compliance | "
+                  "hard violations | collisions | mean COLREG score |",
+                  "|---|---|---|---|---|---|---|---|"]
+    for sc, r in res.get("colreg", {}).items():
         for name, rr in ((pol, r), ("hold_course", res.get("colreg_hold_course", {}).get(sc))):
             if rr is None:
                 continue
@@ -98,10 +112,11 @@ def to_markdown(res: dict) -> str:
                          f"{100 * rr['thesis_success']:.0f} % | {100 * rr['compliance']:.0f} % | "
                          f"{100 * rr['hard_violation']:.0f} % | {100 * rr['collision']:.0f} % | "
                          f"{rr['colreg_score_mean']:.2f} |")
-    lines += ["", f"Real-world scenarios. **{SYNTHETIC}**", "",
-              "| scenario | policy | n | success | collision | grounding | progress |",
-              "|---|---|---|---|---|---|---|"]
-    for sc, r in res["real_world"].items():
+    if "real_world" in res:
+        lines += ["", f"Real-world scenarios. **{SYNTHETIC}**", "",
+                  "| scenario | policy | n | success | collision | grounding | progress |",
+                  "|---|---|---|---|---|---|---|"]
+    for sc, r in res.get("real_world", {}).items():
         for name, rr in ((pol, r), ("los-path", res.get("real_world_los_path", {}).get(sc))):
             if rr is None:
                 continue
@@ -118,9 +133,12 @@ def main() -> None:
     ap.add_argument("--out", required=True)
     ap.add_argument("--quick", action="store_true", help="10/5/2 episodes (smoke test)")
     ap.add_argument("--no-baselines", action="store_true")
+    ap.add_argument("--only", choices=PARTS, action="append",
+                    help="run only this part (repeatable); default: all three")
     args = ap.parse_args()
     n = (10, 5, 2) if args.quick else (200, 100, 20)
-    run_acceptance(args.policy, args.out, *n, baselines=not args.no_baselines)
+    run_acceptance(args.policy, args.out, *n, baselines=not args.no_baselines,
+                   parts=tuple(args.only or PARTS))
 
 
 if __name__ == "__main__":
