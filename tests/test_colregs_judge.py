@@ -8,7 +8,9 @@ import numpy as np
 import pytest
 
 from colav.colregs import encounters as enc
-from colav.colregs.judge import judge_episode, port_to_port, range_score, starboard_penalty
+from colav.colregs import TrackError, judge_tracks
+from colav.colregs.judge import (ManoeuvreBeforeLatchWarning, judge_episode, port_to_port,
+                               range_score, starboard_penalty)
 from colav.colregs.presets import PRESETS, colav_preset, get_preset
 from colav.colregs.transforms import mirror_record, rotate_record
 from colav.evaluation.records import EpisodeRecord
@@ -226,3 +228,220 @@ def test_presets_named_and_recorded():
         assert all(0.0 <= x <= 1.0 for x in v.scores.values())
     with pytest.raises(ValueError, match="unknown COLREG preset"):
         get_preset("nope")
+
+
+# -- issue 15: latch before anyone manoeuvres, risk gate, rule 17, ahead/astern, raw tracks ---
+def own_track(T=400, speed=10.0, t_turn=None, turn_deg=0.0, rate_deg=2.0, t_speed=None,
+              speed_factor=1.0, accel=0.5):
+    """(T, 4) own track [x, y, course, speed] at 1 s: north, then a rate-limited course change
+    from ``t_turn`` and/or a speed change (``accel`` m/s^2) from ``t_speed``, held."""
+    out = np.zeros((T, 4))
+    c, u, x, y = 0.0, speed, 0.0, 0.0
+    for k in range(T):
+        out[k] = x, y, c, u
+        tc = math.radians(turn_deg) if t_turn is not None and k >= t_turn else 0.0
+        tu = speed * speed_factor if t_speed is not None and k >= t_speed else speed
+        c += float(np.clip(tc - c, -math.radians(rate_deg), math.radians(rate_deg)))
+        u += float(np.clip(tu - u, -accel, accel))
+        x, y = x + u * math.cos(c), y + u * math.sin(c)
+    return out
+
+
+def straight_target(T, x0, y0, course_deg, speed):
+    c = math.radians(course_deg)
+    t = np.arange(T, dtype=float)
+    return np.column_stack([x0 + speed * t * math.cos(c), y0 + speed * t * math.sin(c),
+                            np.full(T, c), np.full(T, speed)])
+
+
+def judge1(own, target, preset="colav", L=200.0):
+    t = np.arange(len(own), dtype=float)
+    return judge_tracks(t, own, target[:, None, :], 12.55, [L], preset)[0]
+
+
+def test_risk_gate_no_flags_for_a_crossing_that_passes_far_ahead():
+    """A ship from starboard that will cross 1.4 km ahead is no COLREG encounter (rule 7): the
+    old judge classed it a crossing and flagged crossed_ahead."""
+    T = 500
+    v = judge1(own_track(T), straight_target(T, 3400.0, 1200.0, 270.0, 6.0))
+    assert v.applicable and not v.risk
+    assert v.geometric_situation == enc.CROSSING_GIVE_WAY and v.situation == enc.NONE
+    assert "r_risk" in v.situation_reason and v.latch_passing_distance >= get_preset().r_risk
+    assert not any(v.violations.values()) and v.compliant
+    assert v.colreg_score == v.scores["safety"]
+    # The same ship on a collision course is an encounter, and holding course fails.
+    w = judge1(own_track(T), straight_target(T, 2000.0, 1200.0, 270.0, 6.0))
+    assert w.risk and w.situation == enc.CROSSING_GIVE_WAY and not w.compliant
+
+
+def test_latch_moves_back_to_a_manoeuvre_begun_before_it():
+    """Head-on, the own ship turns 35 deg to port at 2.8 km, before minne2017's 2.5 km latch:
+    classified from the heading before the turn, a starboard-to-starboard violation."""
+    T = 400
+    own = own_track(T, t_turn=34, turn_deg=-35.0)
+    ts = straight_target(T, 3300.0, 0.0, 180.0, 5.0)
+    with pytest.warns(ManoeuvreBeforeLatchWarning, match="before the latch"):
+        v = judge1(own, ts, "minne2017")
+    assert v.manoeuvre_before_latch and v.manoeuvre_before_latch_by == "own"
+    assert v.latch_time < v.nominal_latch_time and v.latch_range > 2500.0
+    assert abs(v.latch_time - 33.0) <= 2.0
+    assert v.situation == enc.HEAD_ON
+    assert v.violations["starboard_to_starboard"] and not v.compliant
+    # Without the look-back (latch at 2.5 km, heading already altered) it would be no encounter.
+    p = get_preset("minne2017")
+    k = int(np.argmax(np.hypot(*(ts[:, :2] - own[:, :2]).T) <= p.r_stage2))
+    rel = ts[k, :2] - own[k, :2]
+    beta, alpha = enc.bearings(rel, own[k, 2], ts[k, 2])
+    assert enc.classify(float(beta), float(alpha), 10.0, 5.0, p) != enc.HEAD_ON
+    # The mirror image, a starboard sidestep begun at 2.8 km, complies; its return to course
+    # after the CPA is not read as a port turn.
+    m = judge1(own_track(T, t_turn=34, turn_deg=35.0), ts, "minne2017")
+    assert m.situation == enc.HEAD_ON and m.course_change_port == 0.0
+    assert m.course_change_direction == "starboard" and not m.violations["starboard_to_starboard"]
+
+
+def test_no_look_back_where_the_manoeuvre_made_the_encounter():
+    """A turn begun far off with no risk before it (it creates the risk) does not move the
+    latch: the encounter is judged from the heading the ship then holds."""
+    T = 500
+    # Target 2.9 km ahead-right heading west; the own ship first heads 60 deg (no risk), then
+    # turns north at t = 5 onto a collision course.
+    own = own_track(T, t_turn=0, turn_deg=0.0)
+    own[:, 2] = 0.0
+    v = judge1(own, straight_target(T, 2000.0, 1200.0, 270.0, 6.0))
+    assert not v.manoeuvre_before_latch and v.latch_time == 0.0
+
+
+def test_stand_on_speed_and_course_changes_before_the_give_way_vessel_fails():
+    """Rule 17(a)(i): halving speed at 2 km as stand-on vessel is a violation, and so is an
+    early starboard turn; 17(c): an early port turn is flagged too."""
+    T = 500
+    # Crossing from port (mirror of the give-way geometry): collision course at 6 m/s.
+    ts = straight_target(T, 2600.0, -1560.0, 90.0, 6.0)
+    slow = judge1(own_track(T, t_speed=50, speed_factor=0.5), ts)
+    assert slow.situation == enc.CROSSING_STAND_ON
+    assert slow.violations["stand_on_manoeuvre"] and not slow.compliant
+    stbd = judge1(own_track(T, t_turn=50, turn_deg=35.0), ts)
+    assert stbd.violations["stand_on_manoeuvre"] and not stbd.violations["stand_on_port_turn"]
+    assert not stbd.compliant
+    port = judge1(own_track(T, t_turn=50, turn_deg=-35.0), ts)
+    assert port.violations["stand_on_port_turn"] and not port.compliant
+
+
+def test_stand_on_may_act_once_the_give_way_vessel_fails():
+    """17(a)(ii): the give-way vessel keeps course, so from 1 km on (r_stage3) a starboard turn
+    of the stand-on vessel is allowed; a port turn there is still 17(c)."""
+    T = 500
+    ts = straight_target(T, 2600.0, -1560.0, 90.0, 6.0)
+    rng = np.hypot(*(ts[:, :2] - own_track(T)[:, :2]).T)
+    k700 = int(np.argmax(rng <= 700.0))
+    late = judge1(own_track(T, t_turn=k700, turn_deg=45.0, rate_deg=3.0), ts)
+    assert late.situation == enc.CROSSING_STAND_ON
+    assert late.stand_on_action_permitted_time <= k700
+    assert not late.violations["stand_on_manoeuvre"] and not late.violations["stand_on_port_turn"]
+    late_port = judge1(own_track(T, t_turn=k700, turn_deg=-45.0, rate_deg=3.0), ts)
+    assert late_port.violations["stand_on_port_turn"] and not late_port.compliant
+    # Holding course to the end collides: 17(b) required action.
+    hold = judge1(own_track(T), ts)
+    assert hold.violations["collision"] and not hold.compliant
+
+
+def test_give_way_obligation_to_another_ship_excuses_a_stand_on_manoeuvre():
+    """Own ship give-way to a ship from starboard and stand-on to one from port: its starboard
+    turn for the first is no 17(a)(i) violation towards the second."""
+    T = 500
+    a = straight_target(T, 2600.0, 1560.0, 270.0, 6.0)      # from starboard: give way
+    b = straight_target(T, 2400.0, -2700.0, 60.0, 9.0)      # from port, crossing later
+    own = own_track(T, t_turn=40, turn_deg=35.0)
+    t = np.arange(T, dtype=float)
+    va, vb = judge_tracks(t, own, np.stack([a, b], 1), 12.55, [150.0, 150.0])
+    assert va.situation == enc.CROSSING_GIVE_WAY and va.compliant
+    assert vb.situation == enc.CROSSING_STAND_ON and vb.stand_on_excused
+    assert not vb.violations["stand_on_manoeuvre"]
+    # Alone, the same turn towards the second ship is a stand-on violation.
+    alone = judge_tracks(t, own, b[:, None], 12.55, [150.0])[0]
+    assert not alone.stand_on_excused and alone.violations["stand_on_manoeuvre"]
+
+
+def test_ahead_astern_from_the_target_crossing_the_own_heading_line():
+    """The own ship keeps course and the target crosses its heading line 600 m ahead, then the
+    record ends before the own ship reaches the target's track: the old judge said "none"."""
+    T = 150
+    ts = straight_target(T, 1600.0, 900.0, 270.0, 9.0)   # crosses y = 0 at t = 100, x = 1600
+    v = judge1(own_track(T), ts, L=100.0)
+    assert v.crossed == "astern" and v.bow_crossing_range < 0
+    m = judge1(own_track(T), straight_target(T, 600.0, 900.0, 270.0, 9.0), L=100.0)
+    assert m.crossed == "ahead"      # it crosses behind the own ship: the own ship is ahead
+
+
+@pytest.mark.parametrize("angle", [0.9, 3.6, 5.2])
+def test_new_fields_invariant_under_rotation_and_mirror(angle):
+    T = 400
+    own = own_track(T, t_turn=34, turn_deg=35.0)
+    ts = straight_target(T, 3300.0, 0.0, 180.0, 5.0)
+    t = np.arange(T, dtype=float)
+
+    def rot(a, ang, mirror=False):
+        a = a.copy()
+        if mirror:
+            a[..., 1] *= -1
+            a[..., 2] *= -1
+        c, s = math.cos(ang), math.sin(ang)
+        x, y = a[..., 0].copy(), a[..., 1].copy()
+        a[..., 0], a[..., 1] = c * x - s * y, s * x + c * y
+        a[..., 2] = (a[..., 2] + ang) % (2 * math.pi)
+        return a
+
+    with pytest.warns(ManoeuvreBeforeLatchWarning):
+        base = judge_tracks(t, own, ts[:, None], 12.55, [200.0], "minne2017")[0]
+    with pytest.warns(ManoeuvreBeforeLatchWarning):
+        r = judge_tracks(t, rot(own, angle), rot(ts, angle)[:, None], 12.55, [200.0],
+                         "minne2017")[0]
+    with pytest.warns(ManoeuvreBeforeLatchWarning):
+        m = judge_tracks(t, rot(own, angle, True), rot(ts, angle, True)[:, None], 12.55,
+                         [200.0], "minne2017")[0]
+    for k in ("situation", "compliant", "violations", "manoeuvre_before_latch", "latch_time",
+              "crossed", "risk"):
+        assert getattr(base, k) == getattr(r, k), k
+    assert math.isclose(base.colreg_score, r.colreg_score, abs_tol=1e-9)
+    assert base.compliant and not m.compliant and m.violations["starboard_to_starboard"]
+    assert m.latch_time == base.latch_time and m.situation == enc.HEAD_ON
+
+
+# -- judge_tracks input checks ---------------------------------------------------------------
+def _ok_tracks(T=50):
+    t = np.arange(T, dtype=float)
+    return t, own_track(T), straight_target(T, 3000.0, 0.0, 180.0, 5.0)[:, None]
+
+
+@pytest.mark.parametrize("mutate,match", [
+    (lambda t, o, g: (np.r_[t[:5], t[4], t[6:]], o, g), r"t\[5\].*duplicate"),
+    (lambda t, o, g: (np.r_[t[:5], t[3], t[6:]], o, g), r"t\[5\].*earlier"),
+    (lambda t, o, g: (t, _nan(o, (7, 2)), g), r"own\[7\] field 'course'"),
+    (lambda t, o, g: (t, o, _nan(g, (3, 0, 1))), r"targets\[3, 0\] field 'y'"),
+    (lambda t, o, g: (t[:1], o[:1], g[:1]), "at least 2 samples"),
+    (lambda t, o, g: (t, o[:, :3], g), r"own must have shape"),
+    (lambda t, o, g: (t, o, g[:-1]), r"targets must have shape"),
+])
+def test_judge_tracks_rejects_bad_input_naming_the_sample(mutate, match):
+    t, o, g = mutate(*_ok_tracks())
+    with pytest.raises(TrackError, match=match):
+        judge_tracks(t, o, g, 12.55, [200.0])
+
+
+def _nan(a, idx):
+    a = np.array(a, float)
+    a[idx] = np.nan
+    return a
+
+
+def test_judge_tracks_checks_lengths():
+    t, o, g = _ok_tracks()
+    with pytest.raises(TrackError, match="1 entries for 2 target"):
+        judge_tracks(t, o, np.concatenate([g, g], 1), 12.55, [200.0])
+    with pytest.raises(TrackError, match=r"target_lengths\[0\]"):
+        judge_tracks(t, o, g, 12.55, [0.0])
+    with pytest.raises(TrackError, match="own_length"):
+        judge_tracks(t, o, g, -1.0, [200.0])
+    v = judge_tracks(t, o, g[:, 0], 12.55, [200.0])      # (T, 4): one target
+    assert len(v) == 1 and v[0].situation == enc.HEAD_ON
