@@ -317,7 +317,10 @@ def _setup(j, p, t, own, chi_u, speed, rate_chi, rate_u, v_os, ts: _Ship, L, B, 
     for who, cu, sp, rc, ru in (("own", chi_u, speed, rate_chi, rate_u),
                                 ("target", ts.chi_u, ts.speed, ts_rate_chi, ts_rate_u)):
         k = _departure_onset(cu, sp, rc, ru, kw, T - 1, p)
-        if k is not None and k < k0:
+        # A departure needs a steady course and speed before it: not the first sample (the
+        # ship may be mid-turn or speeding up from rest there, as at an env's start).
+        if (k is not None and 0 < k < k0 and rc[k] <= p.course_rate_eps
+                and ru[k] <= p.speed_rate_eps):
             onsets.append((k, who))
     risk_cache = {}
 
