@@ -232,7 +232,9 @@ def markdown_table(table: list[dict], preset) -> str:
     return "\n".join(lines) + "\n" + notes
 
 
-def _write_csv(path: Path, rows: list[dict]) -> None:
+def write_csv(path: Path, rows: list[dict]) -> None:
+    """Rows (dicts) as CSV: the union of their keys as columns; missing values and None are
+    written empty."""
     keys = list(dict.fromkeys(k for r in rows for k in r))
     with open(path, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=keys)
@@ -248,8 +250,8 @@ def write_outputs(result: HarnessResult, out_dir, figures: bool = True, preset="
     files = {"table_md": out / "colreg_table.md", "table_csv": out / "colreg_table.csv",
              "episodes_csv": out / "colreg_episodes.csv"}
     files["table_md"].write_text(markdown_table(result.table, preset))
-    _write_csv(files["table_csv"], result.table)
-    _write_csv(files["episodes_csv"], result.episodes)
+    write_csv(files["table_csv"], result.table)
+    write_csv(files["episodes_csv"], result.episodes)
     if figures and result.records:
         from colav.plotting.encounter_figures import write_encounter_figures
 

@@ -42,7 +42,6 @@ that overlaps the own ship (:mod:`colav.plotting.track_figures`).
 
 from __future__ import annotations
 
-import csv
 import math
 from dataclasses import dataclass, field
 from datetime import datetime, timezone
@@ -54,6 +53,7 @@ from colav.colregs.presets import get_preset
 from colav.colregs.tracks import judge_tracks
 from colav.data.ais import _SPECS, KNOT, AISFormatError, AISReports, load_ais
 from colav.data.frames import LocalFrame
+from colav.evaluation.colreg_harness import write_csv
 
 DEFAULT_DT = 5.0
 """Default time step of the common grid [s]: AIS class A ships under way report every 2-10 s."""
@@ -448,15 +448,6 @@ def markdown_table(result: JudgeResult) -> str:
     return "\n".join(lines) + "\n" + note + "\n"
 
 
-def _write_csv(path: Path, rows: list[dict]) -> None:
-    keys = list(dict.fromkeys(k for r in rows for k in r))
-    with open(path, "w", newline="") as fh:
-        w = csv.DictWriter(fh, fieldnames=keys)
-        w.writeheader()
-        for r in rows:
-            w.writerow({k: ("none" if r.get(k, "") is None else r.get(k, "")) for k in keys})
-
-
 def _label(s: ShipTrack, role: str) -> str:
     return f"{role} {s.mmsi}" + (f" {s.name}" if s.name else "")
 
@@ -466,7 +457,7 @@ def write_outputs(result: JudgeResult, out_dir, figures: bool = True) -> dict:
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     files = {"csv": out / "verdicts.csv", "md": out / "verdicts.md"}
-    _write_csv(files["csv"], result.rows())
+    write_csv(files["csv"], result.rows())
     files["md"].write_text(markdown_table(result))
     if figures:
         from colav.plotting.track_figures import write_track_figure
