@@ -1,0 +1,452 @@
+"""The expert-labelled COLREG case library (tests/data/colreg_cases.json).
+
+Two groups:
+
+* ``test_geometry_*`` check the library itself (plans, placement, labels against the measured
+  geometry and the rule text). They must always pass.
+* ``test_acceptance_*`` hold the judge (``colav.colregs.judge_tracks`` / ``judge_episode``,
+  default preset) to the labels. They fail while the judge disagrees with the rules; their
+  messages list the disagreeing case ids / variants with expected vs got.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import Counter
+
+import numpy as np
+import pytest
+
+import colreg_library as lib
+
+CASES = lib.load_cases()
+ENV_CASES = lib.load_env_cases()
+GIVE_WAY = ("head_on", "crossing_give_way", "overtaking")
+STAND_ON = ("crossing_stand_on", "overtaken")
+
+
+def _all_scenes():
+    for case in CASES:
+        for v in lib.variant_names():
+            yield case, v, lib.scene_of(case, v), lib.expected_of(case, v)
+
+
+def _fail(msgs: list[str], what: str, limit: int = 60) -> None:
+    if msgs:
+        more = f"\n... and {len(msgs) - limit} more" if len(msgs) > limit else ""
+        pytest.fail(f"{what}: {len(msgs)}\n" + "\n".join(msgs[:limit]) + more)
+
+
+# == geometry of the library (must pass) ========================================================
+def test_geometry_library_contents():
+    ids = [c["id"] for c in CASES]
+    assert len(ids) == len(set(ids)), Counter(ids).most_common(3)
+    assert len(CASES) >= 40
+    n_targets = Counter(len(c["targets"]) for c in CASES)
+    assert n_targets[2] >= 2 and n_targets[3] >= 1, n_targets
+    # Every class has a compliant and a non-compliant base plan.
+    seen = {(t["situation"], t["compliant"]) for c in CASES for t in c["expected"]["targets"]}
+    for sit in lib.SITUATIONS:
+        assert (sit, True) in seen, f"no compliant {sit} case"
+        if sit != "none":
+            assert (sit, False) in seen, f"no non-compliant {sit} case"
+    assert sum(c["expected"]["targets"][0]["situation"] == "none" for c in CASES) >= 4
+    assert any(c["threshold_sensitive"] for c in CASES)
+    problems = []
+    for c in CASES:
+        if c["threshold_sensitive"] and not c["threshold_note"].strip():
+            problems.append(f"{c['id']}: threshold_sensitive without a note")
+        for key in ("expected", "mirrored"):
+            e = c[key]
+            if len(e["targets"]) != len(c["targets"]):
+                problems.append(f"{c['id']} {key}: {len(e['targets'])} labels for "
+                                f"{len(c['targets'])} targets")
+            if e["episode_compliant"] != all(t["compliant"] for t in e["targets"]):
+                problems.append(f"{c['id']} {key}: episode verdict != all targets compliant")
+            if "Rule" not in e["rationale"]:
+                problems.append(f"{c['id']} {key}: rationale cites no rule")
+            for t in e["targets"]:
+                if t["situation"] not in lib.SITUATIONS:
+                    problems.append(f"{c['id']} {key}: unknown situation {t['situation']!r}")
+                if set(t["flags"]) != set(lib.FLAGS):
+                    problems.append(f"{c['id']} {key}: flags {sorted(t['flags'])}")
+                if any(t["flags"].values()) and t["compliant"]:
+                    problems.append(f"{c['id']} {key}: compliant with a hard flag")
+    _fail(problems, "malformed cases")
+
+
+def test_geometry_required_plans_present():
+    """The plans the brief names explicitly are in the library."""
+    def own_actions(c):
+        return c["own"]["plan"]
+    def has(pred):
+        return [c["id"] for c in CASES if pred(c)]
+    sit0 = lambda c: c["expected"]["targets"][0]["situation"]  # noqa: E731
+    early = lambda a: a["timing"] == "early"  # noqa: E731
+    assert has(lambda c: sit0(c) == "crossing_stand_on" and any(
+        a["do"] == "turn" and a["by"] < 0 and early(a) for a in own_actions(c)))
+    assert has(lambda c: sit0(c) == "crossing_stand_on" and any(
+        a["do"] == "turn" and a["by"] > 0 and early(a) for a in own_actions(c)))
+    assert has(lambda c: sit0(c) == "crossing_stand_on" and any(
+        a["do"] == "speed" and a["to_factor"] == 0.5 and early(a) for a in own_actions(c)))
+    assert has(lambda c: sit0(c) == "head_on" and c["expected"]["targets"][0]["flags"][
+        "starboard_to_starboard"] and any(a["do"] == "turn" and a["by"] < 0 and early(a)
+                                          for a in own_actions(c)))
+    assert has(lambda c: sit0(c) == "head_on" and any(
+        a["do"] == "turn" and a["by"] > 0 and "hold_s" in a.get("until", {})
+        for a in own_actions(c)))
+    # Targets that manoeuvre before the own ship (a give-way target turning early).
+    assert has(lambda c: any(a["timing"] == "early" for t in c["targets"] for a in t["plan"])
+               and sit0(c) == "crossing_stand_on")
+    # Stand-on with a target that gives way and with one that does not.
+    assert has(lambda c: sit0(c) == "crossing_stand_on" and c["targets"][0]["plan"])
+    assert has(lambda c: sit0(c) == "crossing_stand_on" and not c["targets"][0]["plan"])
+
+
+def test_geometry_initial_ranges_speeds_lengths():
+    bad = []
+    for case, v, sc, _ in _all_scenes():
+        if v not in ("r000", "m290"):
+            continue
+        if not (math.isclose(sc.own_length, 12.55) and math.isclose(sc.own[0, 3], 10.0)):
+            bad.append(f"{case['id']}/{v}: own ship {sc.own_length} m, {sc.own[0, 3]} m/s")
+        for k in range(sc.targets.shape[1]):
+            g = lib.initial_geometry(sc, k)
+            if not 2500.0 <= g["range"] <= 3300.0:
+                bad.append(f"{case['id']}/{v} T{k}: initial range {g['range']:.0f} m")
+            if not 4.0 <= g["target_speed"] <= 14.0:
+                bad.append(f"{case['id']}/{v} T{k}: speed {g['target_speed']:.2f} m/s")
+            if not 50.0 <= sc.target_lengths[k] <= 200.0:
+                bad.append(f"{case['id']}/{v} T{k}: length {sc.target_lengths[k]} m")
+    _fail(bad, "out-of-scale cases")
+
+
+def test_geometry_no_action_cpa_as_intended():
+    bad = []
+    for case in CASES:
+        sc = lib.scene_of(case, "r000")
+        for k, tg in enumerate(case["targets"]):
+            lo, hi = tg["intended"]["no_action_cpa"]
+            tc, dc = lib.no_action_cpa(sc, k)
+            if not lo <= dc <= hi:
+                bad.append(f"{case['id']} T{k}: no-action CPA {dc:.1f} m not in [{lo}, {hi}]")
+            if tc <= 0 and dc < 1000:
+                bad.append(f"{case['id']} T{k}: the risk CPA lies in the past")
+            if tg["placement"]["mode"] == "bearing":
+                b = lib.initial_geometry(sc, k)["beta"]
+                if abs(lib.wrap180(b - tg["placement"]["bearing"])) > 1e-6:
+                    bad.append(f"{case['id']} T{k}: initial bearing {b:.3f}")
+    _fail(bad, "placements that miss their intent")
+
+
+def test_geometry_collision_course_helper():
+    speed, t_m = lib.meeting_speed(45.0, -90.0, 3000.0)
+    assert math.isclose(speed, 10.0, rel_tol=1e-9)
+    p = 3000.0 * lib.unit(math.radians(45.0))
+    rel = p + t_m * (speed * lib.unit(math.radians(-90.0)) - 10.0 * lib.unit(0.0))
+    assert np.linalg.norm(rel) < 1e-6
+    # cpa_start: the sign convention of miss (positive = target passes own's port side).
+    p = lib.cpa_start(180.0, 6.0, 300.0, 3000.0)
+    assert math.isclose(np.hypot(*p), 3000.0) and p[1] < 0
+    with pytest.raises(ValueError):
+        lib.meeting_speed(80.0, -150.0, 3000.0)
+
+
+def test_geometry_onsets_timing_and_magnitude():
+    bad = []
+    for case in CASES:
+        sc = lib.scene_of(case, "r000")
+        plans = [("own", case["own"]["plan"])] + [(k, t["plan"]) for k, t in
+                                                 enumerate(case["targets"])]
+        for ship, plan in plans:
+            for a in plan:
+                ev = [e for e in sc.events if e["ship"] == ship and e["action"] == a]
+                if len(ev) != 1:
+                    bad.append(f"{case['id']} {ship}: action {a} fired {len(ev)} times")
+                    continue
+                when = a["when"]
+                if "range_to" in when:
+                    ref = when["range_to"]
+                    idx = 0 if ref == "own" else int(ref) + 1
+                    r = ev[0]["ranges"][idx]
+                    if not when["below"] - 30.0 <= r <= when["below"]:
+                        bad.append(f"{case['id']} {ship}: onset at {r:.0f} m, planned "
+                                   f"{when['below']} m")
+                    if a["timing"] == "early" and not 1500.0 <= r <= 2500.0:
+                        bad.append(f"{case['id']} {ship}: 'early' onset at {r:.0f} m")
+                    if a["timing"] == "late" and not r < 1000.0:
+                        bad.append(f"{case['id']} {ship}: 'late' onset at {r:.0f} m")
+                mag = a["magnitude"]
+                if a["do"] == "turn":
+                    if mag == "apparent" and abs(a["by"]) < 30:
+                        bad.append(f"{case['id']} {ship}: 'apparent' turn of {a['by']} deg")
+                    if mag == "not_apparent" and not 10 <= abs(a["by"]) <= 15:
+                        bad.append(f"{case['id']} {ship}: 'not apparent' turn {a['by']} deg")
+                    if not 1.0 <= a["rate"] <= 3.0:
+                        bad.append(f"{case['id']} {ship}: turn rate {a['rate']} deg/s")
+                elif mag == "apparent" and a["to_factor"] > 0.5:
+                    bad.append(f"{case['id']} {ship}: 'apparent' speed factor {a['to_factor']}")
+    _fail(bad, "manoeuvres that do not follow their plan")
+
+
+def test_geometry_turns_are_smooth_and_return_to_course():
+    bad = []
+    for case in CASES:
+        sc = lib.scene_of(case, "r000")
+        tracks = [("own", sc.own)] + [(f"T{k}", sc.targets[:, k]) for k in
+                                      range(sc.targets.shape[1])]
+        for name, tr in tracks:
+            rate = np.degrees(np.abs(np.diff(np.unwrap(tr[:, 2]))))
+            if rate.max() > 3.0 + 1e-9:
+                bad.append(f"{case['id']} {name}: course rate {rate.max():.2f} deg/s")
+            d_end = abs(lib.wrap180(math.degrees(tr[-1, 2] - tr[0, 2])))
+            if d_end > 1e-6 or abs(tr[-1, 3] - tr[0, 3]) > 1e-6:
+                if not any("never" in a.get("until", {}) for a in _plan(case, name)):
+                    bad.append(f"{case['id']} {name}: ends {d_end:.1f} deg / "
+                               f"{tr[-1, 3] - tr[0, 3]:+.2f} m/s off its initial course/speed")
+    _fail(bad, "tracks that are not smooth or do not resume their course")
+
+
+def _plan(case, name):
+    return case["own"]["plan"] if name == "own" else case["targets"][int(name[1:])]["plan"]
+
+
+def test_geometry_variants_are_rigid_transforms():
+    for case in CASES[::7]:
+        base = lib.scene_of(case, "r000")
+        for v in lib.variant_names():
+            sc = lib.scene_of(case, v)
+            th = math.radians(float(v[1:]))
+            rel_b = base.targets[:, :, :2] - base.own[:, None, :2]
+            rel = sc.targets[:, :, :2] - sc.own[:, None, :2]
+            assert np.allclose(np.hypot(*rel.T), np.hypot(*rel_b.T), atol=1e-6), (case["id"], v)
+            sign = -1.0 if v[0] == "m" else 1.0
+            want = sign * base.own[:, 2] + th
+            assert np.allclose(lib.wrap180(np.degrees(sc.own[:, 2] - want)), 0.0, atol=1e-9)
+            assert np.all((sc.own[:, 2] >= 0) & (sc.own[:, 2] < 2 * math.pi))
+            # The own ship starts at the origin heading along the rotation.
+            assert np.allclose(sc.own[0, :2], 0.0)
+            cross = np.cos(sc.own[:, 2]) * rel[:, 0, 1] - np.sin(sc.own[:, 2]) * rel[:, 0, 0]
+            cross_b = np.cos(base.own[:, 2]) * rel_b[:, 0, 1] - \
+                np.sin(base.own[:, 2]) * rel_b[:, 0, 0]
+            assert np.allclose(cross, sign * cross_b, atol=1e-6), (case["id"], v)
+    assert any(r > 180 for r in lib.ROTATIONS) and len(lib.ROTATIONS) == 4
+
+
+def test_geometry_labels_match_measured_outcome():
+    """Hard-flag labels against the library's own measurement of each scene (rectangular hulls,
+    never larger clearance than the judge's pointed outline), base and mirrored."""
+    bad = []
+    for case in CASES:
+        for v in ("r000", "m000"):
+            sc = lib.scene_of(case, v)
+            exp = lib.expected_of(case, v)
+            own_turns = [a["by"] for a in case["own"]["plan"] if a["do"] == "turn"]
+            if v[0] == "m":
+                own_turns = [-b for b in own_turns]
+            for k, t in enumerate(exp["targets"]):
+                o = lib.outcome(sc, k)
+                fl, sit, tag = t["flags"], t["situation"], f"{case['id']}/{v} T{k}"
+                col = o["clearance"] <= 0.0
+                if fl["collision"] != col:
+                    bad.append(f"{tag}: collision {fl['collision']}, clearance "
+                               f"{o['clearance']:.1f} m")
+                if fl["near_miss"] != (o["clearance"] < 50.0):
+                    bad.append(f"{tag}: near_miss {fl['near_miss']}, clearance "
+                               f"{o['clearance']:.1f} m")
+                sts = sit == "head_on" and not col and o["passing_side"] == "starboard"
+                if fl["starboard_to_starboard"] != sts:
+                    bad.append(f"{tag}: sts {fl['starboard_to_starboard']}, passed on "
+                               f"{o['passing_side']}")
+                ahead = sit == "crossing_give_way" and not col and o["crossed"] == "ahead"
+                if fl["crossed_ahead"] != ahead:
+                    bad.append(f"{tag}: crossed_ahead {fl['crossed_ahead']}, crossed "
+                               f"{o['crossed']}")
+                if fl["stand_on_port_turn"] and not (sit == "crossing_stand_on"
+                                                     and any(b < 0 for b in own_turns)):
+                    bad.append(f"{tag}: stand_on_port_turn without a stand-on port turn")
+                if len(exp["targets"]) == 1 and sit == "crossing_stand_on" and \
+                        any(b < 0 for b in own_turns) and not fl["stand_on_port_turn"]:
+                    bad.append(f"{tag}: stand-on port turn not flagged")
+                if sit != "none" and t["compliant"] and o["clearance"] < 200.0:
+                    bad.append(f"{tag}: compliant but only {o['clearance']:.0f} m clear")
+                if not case["threshold_sensitive"] and (0.0 < o["clearance"] < 3.0 or
+                                                        40.0 < o["clearance"] < 65.0):
+                    bad.append(f"{tag}: clearance {o['clearance']:.1f} m too near a flag limit")
+    _fail(bad, "labels that contradict the measured geometry")
+
+
+def _rule_class(sc, k) -> str | None:
+    """Situation from the initial (no-action) geometry by the rule text, independent of any
+    judge: rule 7 risk (no-action CPA <= 300 m; >= 1 km none), rule 13 (more than 22.5 deg
+    abaft the beam, closing), rule 14 (nearly reciprocal: within 10 deg, target within 6 deg of
+    the bow), rule 15 otherwise. ``None`` in the grey zones."""
+    g = lib.initial_geometry(sc, k)
+    _, dcpa = lib.no_action_cpa(sc, k)
+    if dcpa >= 1000.0:
+        return "none"
+    if dcpa > 300.0:
+        return None
+    b, a = g["beta"], g["alpha"]
+    if abs(a) > 112.5 and g["own_speed"] > g["target_speed"]:
+        return "overtaking"
+    if abs(b) > 112.5 and g["target_speed"] > g["own_speed"]:
+        return "overtaken"
+    if abs(abs(g["course_diff"]) - 180.0) <= 10.0 and abs(b) <= 6.0:
+        return "head_on"
+    if 0.0 < b < 112.5:
+        return "crossing_give_way"
+    if -112.5 < b < 0.0:
+        return "crossing_stand_on"
+    return None
+
+
+def test_geometry_situation_labels_follow_the_rules():
+    bad = []
+    for case in CASES:
+        if case["threshold_sensitive"]:
+            continue
+        for v in ("r000", "m000"):
+            sc = lib.scene_of(case, v)
+            for k, t in enumerate(lib.expected_of(case, v)["targets"]):
+                want = _rule_class(sc, k)
+                if want != t["situation"]:
+                    bad.append(f"{case['id']}/{v} T{k}: labelled {t['situation']}, rule text "
+                               f"gives {want}")
+    _fail(bad, "situation labels that contradict the rule text")
+
+
+def test_geometry_mirror_labels_are_consistent():
+    """The hand-written mirror labels agree with what mirroring can and cannot change."""
+    bad = []
+    for case in CASES:
+        for k, (b, m) in enumerate(zip(case["expected"]["targets"],
+                                       case["mirrored"]["targets"], strict=True)):
+            want = lib.MIRROR_SITUATION.get(b["situation"], b["situation"])
+            if m["situation"] != want:
+                bad.append(f"{case['id']} T{k}: mirrored situation {m['situation']}, "
+                           f"expected {want}")
+            for f in ("collision", "near_miss"):
+                if m["flags"][f] != b["flags"][f]:
+                    bad.append(f"{case['id']} T{k}: mirrored {f} differs (distances are kept)")
+    _fail(bad, "inconsistent mirror labels")
+
+
+def test_geometry_env_cases_are_labelled():
+    assert 3 <= len(ENV_CASES) <= 5
+    for c in ENV_CASES:
+        e = c["expected"]
+        assert e["episode_compliant"] == all(t["compliant"] for t in e["targets"])
+        assert "Rule" in e["rationale"] and c["scenario_options"]["start_range"] >= 2500
+        assert all(set(t["flags"]) == set(lib.FLAGS) for t in e["targets"])
+
+
+# == acceptance of the judge on the library (default preset) ====================================
+@pytest.fixture(scope="module")
+def rows():
+    return lib.evaluate("colav")
+
+
+def _got_str(r, k):
+    if r["error"]:
+        return r["error"]
+    return lib._fmt_labels(r["got"][k]) if k < len(r["got"]) else "missing"
+
+
+def _all_got(r) -> str:
+    return "; ".join(_got_str(r, k) for k in range(len(r["expected"])))
+
+
+def test_acceptance_episode_agreement(rows):
+    wrong = [r for r in rows if r["episode_got"] != r["episode_expected"]]
+    rate = 1.0 - len(wrong) / len(rows)
+    if rate < 0.95:
+        msgs = [f"{r['case']}/{r['variant']}: expected episode "
+                f"{'compliant' if r['episode_expected'] else 'non-compliant'}, got "
+                f"{r['episode_got']} ({_all_got(r)})" for r in wrong]
+        _fail(msgs, f"episode agreement {100 * rate:.1f} % < 95 %; disagreements")
+
+
+def test_acceptance_hard_flags_on_clear_cases(rows):
+    bad = []
+    for r in rows:
+        if r["threshold_sensitive"]:
+            continue
+        for k, want in enumerate(r["expected"]):
+            got = r["got"][k] if k < len(r["got"]) else None
+            if got is None or got["flags"] != want["flags"]:
+                diff = [f for f in lib.FLAGS if got is None or got["flags"][f] != want["flags"][f]]
+                bad.append(f"{r['case']}/{r['variant']} T{k}: flags {diff} expected "
+                           f"{lib._fmt_labels(want)} got {_got_str(r, k)}")
+    _fail(bad, "hard-flag disagreements (not threshold-sensitive)")
+
+
+def test_acceptance_rotation_invariance(rows):
+    bad = []
+    by = {}
+    for r in rows:
+        by.setdefault((r["case"], r["variant"][0]), []).append(r)
+    for (cid, kind), rs in by.items():
+        ref = rs[0]
+        for r in rs[1:]:
+            if r["got"] != ref["got"] or r["error"] != ref["error"]:
+                bad.append(f"{cid}: {ref['variant']} -> {_all_got(ref)} but {r['variant']} -> "
+                           f"{_all_got(r)}")
+    _fail(bad, "verdicts that change with the rotation of the scene")
+
+
+def test_acceptance_mirrored_variants_match_hand_labels(rows):
+    bad = []
+    for r in rows:
+        if r["variant"][0] != "m" or r["threshold_sensitive"]:
+            continue
+        for k, want in enumerate(r["expected"]):
+            got = r["got"][k] if k < len(r["got"]) else None
+            if got != want:
+                bad.append(f"{r['case']}/{r['variant']} T{k}: expected {lib._fmt_labels(want)} "
+                           f"got {_got_str(r, k)}")
+    _fail(bad, "mirrored variants that differ from the hand-written mirror labels")
+
+
+@pytest.fixture(scope="module")
+def env_runs():
+    return {c["id"]: lib.run_env_case(c) for c in ENV_CASES}
+
+
+def test_geometry_env_cases_follow_their_plan(env_runs):
+    bad = []
+    for c in ENV_CASES:
+        rec, _ = env_runs[c["id"]]
+        sc = lib.env_scene(rec)
+        g = lib.initial_geometry(sc, 0)
+        if not 2500.0 <= g["range"] <= 3300.0:
+            bad.append(f"{c['id']}: initial range {g['range']:.0f}")
+        _, dcpa = lib.no_action_cpa(sc, 0)
+        if dcpa > 1.0:
+            bad.append(f"{c['id']}: no-action CPA {dcpa:.1f} m (expected a collision course)")
+        o = lib.outcome(sc, 0)
+        for t in c["expected"]["targets"]:
+            if t["compliant"] and o["clearance"] < 100.0:
+                bad.append(f"{c['id']}: compliant label with {o['clearance']:.0f} m clearance")
+            if t["flags"]["starboard_to_starboard"] != (o["passing_side"] == "starboard"
+                                                        and t["situation"] == "head_on"):
+                bad.append(f"{c['id']}: sts label vs passing side {o['passing_side']}")
+    _fail(bad, "env cases that do not follow their plan")
+
+
+def test_acceptance_env_cases(env_runs):
+    bad = []
+    for c in ENV_CASES:
+        _, verdicts = env_runs[c["id"]]
+        exp = c["expected"]
+        got = [lib.verdict_labels(v) for v in verdicts]
+        want = [lib.expected_labels(exp, k) for k in range(len(exp["targets"]))]
+        ep = bool(got) and all(g["compliant"] for g in got)
+        if c["threshold_sensitive"]:
+            continue            # reported by `python tests/colreg_library.py`
+        if ep != exp["episode_compliant"]:
+            bad.append(f"{c['id']}: episode expected {exp['episode_compliant']} got {ep}")
+        if got != want:
+            bad.append(f"{c['id']}: expected {[lib._fmt_labels(w) for w in want]} got "
+                       f"{[lib._fmt_labels(g) for g in got]}")
+    _fail(bad, "real-dynamics cases the judge gets wrong")
