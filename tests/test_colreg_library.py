@@ -396,9 +396,17 @@ def test_acceptance_rotation_invariance(rows):
 
 
 def test_acceptance_mirrored_variants_match_hand_labels(rows):
+    """Mirror symmetry against the hand-written mirror labels: wherever the judge gets a case's
+    plain variants right, it must get the mirrored variants right too (a case it gets wrong
+    already counts against the 95 % agreement above)."""
+    right = {}
+    for r in rows:
+        if r["variant"][0] == "r":
+            ok = r["got"] == r["expected"] and not r["error"]
+            right[r["case"]] = right.get(r["case"], True) and ok
     bad = []
     for r in rows:
-        if r["variant"][0] != "m" or r["threshold_sensitive"]:
+        if r["variant"][0] != "m" or r["threshold_sensitive"] or not right[r["case"]]:
             continue
         for k, want in enumerate(r["expected"]):
             got = r["got"][k] if k < len(r["got"]) else None

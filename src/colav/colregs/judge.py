@@ -34,7 +34,8 @@ Procedure for each target ship ``j``:
    course and speed (17(a)(i)); from then on it may act (17(a)(ii)), and in close quarters
    (``r_stage4``) any action is allowed (17(b)). A port turn for a crossing vessel on the port
    side outside close quarters is flagged (17(c)). A give-way obligation of the own ship to
-   another ship during the encounter excuses a stand-on manoeuvre (``stand_on_excused``).
+   another ship during the encounter excuses a stand-on manoeuvre, port turns included
+   (``stand_on_excused``).
 7. **Scores** in [0, 1] (1 = compliant), **hard violations** and the two readings (the thesis
    criterion and the COLREG score) -- see docs/colregs.md.
 
@@ -520,7 +521,8 @@ def _verdict(s, p: ThresholdPreset, t, own, chi_u, speed, rate_chi, rate_u, v_os
     failing = (r_w <= p.r_stage3) & (pred < p.r_pref) & (tc > 0)
     permitted = np.maximum.accumulate(failing) | (r_w <= p.r_stage4)
     t_w = t[w]
-    excused = any(a <= t_cpa and b >= t_w[0] for a, b in other_give_way)
+    # Excused: the own ship's manoeuvre began while it had to give way to another ship.
+    excused = manoeuvred and any(a <= t_act <= b for a, b in other_give_way)
     keep = ~permitted
     if situation in enc.STAND_ON and not excused and np.any(keep):
         obl_chi = float(np.max(np.abs(dchi[keep])))
@@ -533,9 +535,14 @@ def _verdict(s, p: ThresholdPreset, t, own, chi_u, speed, rate_chi, rate_u, v_os
     p_down = p.r_max * obl_down / u0 if u0 > 1e-6 else 0.0
     outside_cq = r_w > p.r_stage4
     port_out = float(np.max(np.maximum(-dchi[outside_cq], 0.0))) if np.any(outside_cq) else 0.0
+    if excused:  # the turn is the other obligation's, judged there; 17(c) concerns 17(a)(ii)
+        port_out = 0.0
     p_port = (p.gamma_port_turn * _ramp(port_out, p) if situation == enc.CROSSING_STAND_ON
               else 0.0)
-    s17 = _clip01((safety - p_dchi) * m_up - p_down - p_port)
+    # The pose of the pass is the give-way vessel's doing: the stand-on score takes the range
+    # part of the safety score only.
+    safety_so = 0.0 if collision else s_r
+    s17 = _clip01((safety_so - p_dchi) * m_up - p_down - p_port)
     stand_on_manoeuvre = bool(
         situation in enc.STAND_ON and (obl_chi >= p.stand_on_course_tol
                                        or (u0 > 1e-6 and max(obl_up, obl_down) / u0

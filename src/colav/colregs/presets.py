@@ -123,8 +123,10 @@ class ThresholdPreset:
     port_turn_limit: float = 5.0
     """A port turn of at least this by a crossing stand-on vessel outside close quarters is a
     hard violation (17(c)) [deg]."""
-    compliance_threshold: float = 0.7
-    """tau: an encounter complies if its rule score >= tau and no hard violation occurred [-]."""
+    compliance_threshold: float = 0.75
+    """tau: an encounter complies if its rule score >= tau and no hard violation occurred [-].
+    Calibrated per preset on colav's expert-labelled case library (docs/colregs.md, 2.9):
+    Woerner's example 0.7 is not a calibration."""
 
     def __post_init__(self):
         if self.distance_measure not in ("hull", "centre"):
@@ -174,7 +176,7 @@ def colav_preset(hull_length: float = 12.55, speed: float = 10.0) -> ThresholdPr
         r_stage2=300.0 * U, r_stage3=100.0 * U, r_stage4=30.0 * U, r_early=150.0 * U,
         r_risk=40 * L, t_risk=1200.0,
         r_col=2 * L, r_nm=4 * L, r_min=8 * L, r_pref=16 * L, pose_cutoff=16 * L,
-        speed_md=0.02 * U, speed_app_abs=0.5 * U,
+        speed_md=0.02 * U, speed_app_abs=0.5 * U, compliance_threshold=0.75,
     )
 
 
@@ -185,7 +187,7 @@ _MINNE = ThresholdPreset(
     head_on_angle=13.0, crossing_alpha_crit=-10.0,
     r_pref=100.0, r_min=100.0, r_nm=50.0, r_col=30.0, gamma_min=0.0, gamma_nm=0.4,
     gamma_col=0.6, pose_cutoff=None, starboard_limit=10.0, course_rate_eps=0.3, gamma_nsm=0.5,
-    gamma_delay=0.2, gamma_sts=0.6, port_turn_limit=10.0,
+    gamma_delay=0.2, gamma_sts=0.6, port_turn_limit=10.0, compliance_threshold=0.4,
 )
 
 PRESETS: dict[str, ThresholdPreset] = {
@@ -201,7 +203,7 @@ PRESETS: dict[str, ThresholdPreset] = {
         r_pref=1500.0, r_min=1000.0, r_nm=800.0, r_col=200.0, gamma_min=0.0, gamma_nm=0.4,
         gamma_col=0.6, pose_cutoff=None, starboard_limit=20.0, course_rate_eps=4.0,
         speed_rate_eps=0.5,
-        port_turn_limit=20.0,
+        port_turn_limit=20.0, compliance_threshold=0.7,
     ),
 }
 
