@@ -500,7 +500,9 @@ def _verdict(s, p: ThresholdPreset, t, own, chi_u, speed, rate_chi, rate_u, v_os
     s16 = _clip01(safety * (1.0 - p_delay) * (1.0 - p_na))
     p_ahead = 1.0 if crossed == "ahead" else 0.0
     s15 = _clip01(s16 - p.gamma_ahead_cr * p_ahead)
-    p_ahead_ot = 1.0 if abs(a_cpa) < 45.0 else 0.0
+    # Minne's "ahead of the overtaken vessel at CPA" is a pose test: colav skips it, like the
+    # pose part of the safety score, for a pass at least pose_cutoff clear.
+    p_ahead_ot = 1.0 if abs(a_cpa) < 45.0 and not clear else 0.0
     s13 = _clip01(s16 - p.gamma_ahead_ot * p_ahead_ot)
     if clear:  # a pass this far clear: only its side counts
         s_ptp = 0.5 * (float(b_cpa < 0) + float(a_cpa < 0))
