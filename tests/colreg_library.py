@@ -11,9 +11,10 @@ verdict (the mirrored labels are written out in the data, never derived from the
 Conventions (as colav): x north, y east [m]; courses clockwise from north; bearings positive to
 starboard. In the base frame the own ship starts at the origin heading north (course 0).
 
-Run ``python tests/colreg_library.py [--preset P]`` for a Markdown summary of the judge's
-agreement with the library (per preset), its disagreements and the ``colreg_score``
-distribution of expected-compliant and expected-non-compliant targets.
+Run ``python tests/colreg_library.py [--preset P] [--sweep]`` for a Markdown summary of the
+judge's agreement with the library (per preset), its disagreements, the ``colreg_score``
+distribution of expected-compliant and expected-non-compliant targets and, with ``--sweep``,
+the agreement for each compliance threshold tau (the calibration in docs/colregs.md).
 """
 
 from __future__ import annotations
@@ -566,11 +567,40 @@ def summary(preset: str, rows: list[dict] | None = None, env: bool = True) -> st
     return "\n".join(out)
 
 
+def tau_sweep(preset: str, taus=None, cases: list[dict] | None = None) -> str:
+    """Calibration of the compliance threshold tau: episode- and target-verdict agreement of
+    the judge with ``preset``'s scores and flags for each tau (a Markdown table)."""
+    from dataclasses import replace
+
+    from colav.colregs.presets import get_preset
+
+    taus = np.round(np.arange(0.30, 1.0001, 0.05), 2) if taus is None else taus
+    p = get_preset(preset)
+    judged = []     # per scene: [(applicable, score, hard)], [expected compliant]
+    for _, _, scene, exp in iter_library(cases):
+        vs = judge_scene(scene, replace(p, compliance_threshold=0.0))
+        judged.append(([(v.applicable, v.colreg_score, v.hard_violation) for v in vs],
+                       [bool(t["compliant"]) for t in exp["targets"]]))
+
+    def ok(a, s, h, tau):
+        return (not a) or (s >= tau and not h)
+
+    out = [f"**tau sweep, preset `{preset}`** (now {p.compliance_threshold:g})", "",
+           "| tau | episode agreement | target agreement |", "|---|---|---|"]
+    for tau in taus:
+        ep = np.mean([all(ok(*g, tau) for g in got) == all(want) for got, want in judged])
+        tg = np.mean([ok(*g, tau) == w for got, want in judged for g, w in zip(got, want)])
+        out.append(f"| {tau:.2f} | {100 * ep:.1f} % | {100 * tg:.1f} % |")
+    return "\n".join(out) + "\n"
+
+
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--preset", action="append",
                     help="judge preset (repeatable; default: colav, minne2017, hagen2023)")
     ap.add_argument("--no-env", action="store_true", help="skip the real-dynamics cases")
+    ap.add_argument("--sweep", action="store_true",
+                    help="also print the tau calibration sweep (agreement per threshold)")
     args = ap.parse_args(argv)
     cases = load_cases()
     n_ts = sum(c["threshold_sensitive"] for c in cases)
@@ -578,6 +608,8 @@ def main(argv=None) -> None:
           f"scenes ({n_ts} threshold-sensitive cases)\n")
     for p in args.preset or PRESETS:
         print(summary(p, env=not args.no_env))
+        if args.sweep:
+            print(tau_sweep(p))
 
 
 if __name__ == "__main__":

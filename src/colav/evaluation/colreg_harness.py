@@ -8,8 +8,8 @@ aggregates per scenario:
 
 * ``thesis_success`` -- fraction passing the thesis criterion (no collision; TS on the port
   side in head-on; astern passing in both crossings);
-* ``compliance`` -- fraction with COLREG score >= the preset's ``compliance_threshold`` (0.7)
-  and no hard violation;
+* ``compliance`` -- fraction with COLREG score >= the preset's ``compliance_threshold`` (colav
+  0.75, calibrated in docs/colregs.md) and no hard violation;
 * ``hard_violation``, ``collision`` rates and ``real_risk`` (episodes whose no-action CPA is
   below the near-miss distance, i.e. still a real collision risk after the variation);
 * mean and 95 % confidence half-width (1.96 s / sqrt(n)) of every score and of the CPA.
