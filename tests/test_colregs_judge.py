@@ -445,3 +445,32 @@ def test_judge_tracks_checks_lengths():
         judge_tracks(t, o, g, -1.0, [200.0])
     v = judge_tracks(t, o, g[:, 0], 12.55, [200.0])      # (T, 4): one target
     assert len(v) == 1 and v[0].situation == enc.HEAD_ON
+
+
+def test_online_judge_equals_offline_with_a_manoeuvre_before_the_latch():
+    """Fed sample by sample, the online judge's live situation and final verdicts equal the
+    offline judge's, look-back and risk gate included (minne2017's 2.5 km latch)."""
+    from colav.colregs.judge import OnlineJudge, judge_arrays
+
+    T = 400
+    own4 = own_track(T, t_turn=34, turn_deg=35.0)
+    ts = np.stack([straight_target(T, 3300.0, 0.0, 180.0, 5.0),
+                   straight_target(T, 3400.0, 1200.0, 270.0, 6.0)], 1)   # head-on, no risk
+    own = np.zeros((T, 6))
+    own[:, :3], own[:, 3] = own4[:, :3], own4[:, 3]
+    vel = np.stack([ts[..., 3] * np.cos(ts[..., 2]), ts[..., 3] * np.sin(ts[..., 2])], -1)
+    L, B = np.array([200.0, 150.0]), np.array([32.0, 24.0])
+    oj = OnlineJudge("minne2017", 12.55, 2.9, L, B)
+    with pytest.warns(ManoeuvreBeforeLatchWarning):
+        for k in range(T):
+            oj.update(float(k), own[k], ts[k, :, :2], vel[k], ts[k, :, 2])
+        online = oj.verdicts()
+        offline = judge_arrays(np.arange(T, dtype=float), own, ts[..., :2], vel, ts[..., 2], L,
+                               B, 12.55, 2.9, "minne2017")
+    assert [v.situation for v in online] == [v.situation for v in offline] == [
+        enc.HEAD_ON, enc.NONE]
+    assert oj.latched == [v.situation for v in offline]
+    for a, b in zip(online, offline):
+        assert a.as_dict() == b.as_dict() or all(
+            (x == y) or (isinstance(x, float) and math.isclose(x, y, abs_tol=1e-9))
+            for x, y in zip(a.as_dict().values(), b.as_dict().values()))
