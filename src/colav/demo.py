@@ -62,8 +62,11 @@ def run_demo(out_dir="colav-demo", episodes: int = 10, real_scenario: str = "tro
     lines += ["## COLREG suite", "",
               "Thesis criterion: no collision, target kept on the port side in head-on, astern "
               "passing in crossings (the own ship gives way in every situation). COLREG scores: "
-              "the objective judge (docs/colregs.md); crossing from port makes the own ship "
-              "stand-on under rule 17.", ""]
+              "the objective judge (docs/colregs.md, preset `colav`: latch at 3 km before "
+              "anyone manoeuvres, rule-7 risk gate, tau 0.75 calibrated on an expert-labelled "
+              "case library); crossing from port and being overtaken make the own ship "
+              "stand-on under rule 17, which forbids course and speed changes until the "
+              "give-way vessel can be seen to fail.", ""]
     for pol in colreg_policies:
         stage += 1
         _say(f"[{stage}/{n_stages}] COLREG suite, {pol}: 5 scenarios x {episodes} episodes")
