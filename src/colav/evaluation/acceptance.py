@@ -123,7 +123,8 @@ def to_markdown(res: dict) -> str:
             lines.append(f"| {sc} | {name} | {rr['episodes']} | "
                          f"{100 * rr['success_rate']:.0f} % | {100 * rr['collision_rate']:.0f} % | "
                          f"{100 * rr['grounding_rate']:.0f} % | {rr['mean_progress']:.2f} |")
-    return "\n".join(lines) + "\n"
+    out = [x for k, x in enumerate(lines) if x or k == 0 or lines[k - 1]]  # no double blanks
+    return "\n".join(out) + "\n"
 
 
 def main() -> None:
