@@ -458,3 +458,21 @@ def test_acceptance_env_cases(env_runs):
             bad.append(f"{c['id']}: expected {[lib._fmt_labels(w) for w in want]} got "
                        f"{[lib._fmt_labels(g) for g in got]}")
     _fail(bad, "real-dynamics cases the judge gets wrong")
+
+
+@pytest.mark.parametrize("preset", ["minne2017", "hagen2023", "autoverification"])
+def test_every_preset_is_rotation_invariant(preset):
+    """Both expert sets (the library and tests/data/colreg_validation.json), every other
+    preset: the verdicts of a case do not depend on the rotation of the scene. (A 10 deg turn
+    against minne2017's 10 deg port-turn limit flipped with the rounding of rotated
+    coordinates before the judge's threshold tests got tolerances.)"""
+    bad = []
+    for path in (lib.DATA, lib.DATA.parent / "colreg_validation.json"):
+        by = {}
+        for r in lib.evaluate(preset, cases=lib.load_cases(path)):
+            if r["variant"] in ("r000", "r200", "m075", "m290"):
+                by.setdefault((r["case"], r["variant"][0]), []).append(r)
+        for (cid, _), rs in by.items():
+            if any(r["got"] != rs[0]["got"] for r in rs[1:]):
+                bad.append(f"{cid}: " + " vs ".join(f"{r['variant']} {_all_got(r)}" for r in rs))
+    _fail(bad, f"verdicts of preset {preset} that change with the rotation of the scene")

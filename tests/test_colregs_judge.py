@@ -361,6 +361,12 @@ def test_give_way_obligation_to_another_ship_excuses_a_stand_on_manoeuvre():
     # Alone, the same turn towards the second ship is a stand-on violation.
     alone = judge_tracks(t, own, b[:, None], 12.55, [150.0])[0]
     assert not alone.stand_on_excused and alone.violations["stand_on_manoeuvre"]
+    # A port turn is no required give-way action in a crossing: it still breaks 17(c) towards
+    # the ship on the port side (and crosses ahead of the first).
+    wrong = own_track(T, t_turn=40, turn_deg=-35.0)
+    wa, wb = judge_tracks(t, wrong, np.stack([a, b], 1), 12.55, [150.0, 150.0])
+    assert wa.violations["crossed_ahead"] and wb.stand_on_excused
+    assert wb.violations["stand_on_port_turn"] and not wb.violations["stand_on_manoeuvre"]
 
 
 def test_ahead_astern_from_the_target_crossing_the_own_heading_line():

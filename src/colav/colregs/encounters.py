@@ -72,7 +72,9 @@ def bearings(p, psi_os, psi_ts):
 
 def classify(beta: float, alpha: float, u_os: float, u_ts: float, preset) -> str:
     """The own ship's situation from ``beta``, ``alpha`` [rad] and speeds [m/s]."""
-    b, a = math.degrees(beta), math.degrees(alpha)
+    # Rounded to 1e-9 deg, so that a geometry exactly on a limit (a rotated copy carries
+    # ~1e-12 deg of rounding noise) is classified the same way in every rotation.
+    b, a = round(math.degrees(beta), 9), round(math.degrees(alpha), 9)
     ot, ob, m = preset.overtaking_sector, preset.overtaking_bearing, preset.overtaking_speed_margin
     if abs(a) > ot and abs(b) < ob and u_os > u_ts + m:
         return OVERTAKING

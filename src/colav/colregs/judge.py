@@ -34,8 +34,8 @@ Procedure for each target ship ``j``:
    course and speed (17(a)(i)); from then on it may act (17(a)(ii)), and in close quarters
    (``r_stage4``) any action is allowed (17(b)). A port turn for a crossing vessel on the port
    side outside close quarters is flagged (17(c)). A give-way obligation of the own ship to
-   another ship during the encounter excuses a stand-on manoeuvre, port turns included
-   (``stand_on_excused``).
+   another ship during the encounter excuses a stand-on manoeuvre (``stand_on_excused``); a
+   port turn only where that obligation is an overtaking one.
 7. **Scores** in [0, 1] (1 = compliant), **hard violations** and the two readings (the thesis
    criterion and the COLREG score) -- see docs/colregs.md.
 
@@ -57,6 +57,12 @@ from colav.colregs.presets import ThresholdPreset, get_preset
 
 NAN = float("nan")
 
+
+TOL_M, TOL_DEG, TOL = 1e-6, 1e-6, 1e-9
+"""Tolerances [m], [deg], [-] of every threshold test, in favour of reaching the threshold: a
+scene that meets a threshold exactly (a 10 deg turn against a 10 deg limit, a range of
+exactly 1500 m) gets the same verdict in every rotation, whatever the rounding of its
+coordinates."""
 
 VIOLATIONS = ("collision", "near_miss", "starboard_to_starboard", "crossed_ahead",
               "stand_on_port_turn", "stand_on_manoeuvre")
@@ -216,11 +222,12 @@ def _departure_onset(chi_u, speed, rate_chi, rate_u, k_from: int, k_to: int, p) 
     w = slice(k_from, k_to + 1)
     dchi = np.degrees(chi_u[w] - chi_u[k_from])
     du = speed[w] - speed[k_from]
-    hit = np.flatnonzero((np.abs(dchi) >= p.course_md) | (np.abs(du) >= p.speed_md))
+    hit = np.flatnonzero((np.abs(dchi) >= p.course_md - TOL_DEG) | (np.abs(du) >= p.speed_md - TOL))
     if not hit.size:
         return None
     k = k_from + int(hit[0])
-    while k > k_from and (rate_chi[k] > p.course_rate_eps or rate_u[k] > p.speed_rate_eps):
+    while k > k_from and (rate_chi[k] > p.course_rate_eps + TOL
+                          or rate_u[k] > p.speed_rate_eps + TOL):
         k -= 1
     return k
 
@@ -297,7 +304,7 @@ def _no_action(p, k, own, v_os, ts: _Ship, own_L, own_B, L, B):
 
 
 def _is_risk(p, tcpa, dist) -> bool:
-    return bool(math.isfinite(tcpa) and 0.0 < tcpa <= p.t_risk and dist < p.r_risk)
+    return bool(math.isfinite(tcpa) and TOL < tcpa <= p.t_risk + TOL and dist < p.r_risk - TOL_M)
 
 
 def _setup(j, p, t, own, chi_u, speed, rate_chi, rate_u, v_os, ts: _Ship, L, B, own_L, own_B):
@@ -305,11 +312,11 @@ def _setup(j, p, t, own, chi_u, speed, rate_chi, rate_u, v_os, ts: _Ship, L, B, 
     ``r_stage2``."""
     rel = ts.pos - own[:, :2]
     rng = np.hypot(rel[:, 0], rel[:, 1])
-    inside = rng <= p.r_stage2
+    inside = rng <= p.r_stage2 + TOL_M
     if not np.any(inside):
         return None
     k0 = int(np.argmax(inside))
-    beyond = np.flatnonzero(rng[:k0] > p.lookback_range)
+    beyond = np.flatnonzero(rng[:k0] > p.lookback_range + TOL_M)
     kw = int(beyond[-1]) + 1 if beyond.size else 0
     T = len(t)
     kl, moved_by = k0, None
@@ -320,8 +327,8 @@ def _setup(j, p, t, own, chi_u, speed, rate_chi, rate_u, v_os, ts: _Ship, L, B, 
         k = _departure_onset(cu, sp, rc, ru, kw, T - 1, p)
         # A departure needs a steady course and speed before it: not the first sample (the
         # ship may be mid-turn or speeding up from rest there, as at an env's start).
-        if (k is not None and 0 < k < k0 and rc[k] <= p.course_rate_eps
-                and ru[k] <= p.speed_rate_eps):
+        if (k is not None and 0 < k < k0 and rc[k] <= p.course_rate_eps + TOL
+                and ru[k] <= p.speed_rate_eps + TOL):
             onsets.append((k, who))
     risk_cache = {}
 
@@ -392,8 +399,8 @@ def judge_arrays(t, own, ship_pos, ship_vel, ship_heading, ship_length, ship_bea
                            float(lengths[j]), float(beams[j]), float(own_length),
                            float(own_beam))
     # Give-way obligations of the own ship, per target: [latch time, CPA time].
-    give_way = {j: (float(t[s["kl"]]), float(t[s["kc"]])) for j, s in setups.items()
-                if s is not None and s["situation"] in enc.GIVE_WAY}
+    give_way = {j: (float(t[s["kl"]]), float(t[s["kc"]]), s["situation"])
+                for j, s in setups.items() if s is not None and s["situation"] in enc.GIVE_WAY}
     out = []
     for j in (range(n) if ships is None else ships):
         s = setups[j]
@@ -459,7 +466,8 @@ def _verdict(s, p: ThresholdPreset, t, own, chi_u, speed, rate_chi, rate_u, v_os
     stbd = float(max(0.0, dchi.max()))
     port = float(max(0.0, (-dchi).max()))
     signed = stbd if stbd >= port else -port
-    direction = "none" if max(stbd, port) < p.course_md else ("starboard" if signed > 0 else "port")
+    direction = ("none" if max(stbd, port) < p.course_md - TOL_DEG
+                 else ("starboard" if signed > 0 else "port"))
     inc, red = float(max(0.0, du.max())), float(max(0.0, (-du).max()))
     ka = _departure_onset(chi_u, speed, rate_chi, rate_u, kl, kc, p)
     manoeuvred = ka is not None
@@ -475,7 +483,7 @@ def _verdict(s, p: ThresholdPreset, t, own, chi_u, speed, rate_chi, rate_u, v_os
     d_safe = clearance if p.distance_measure == "hull" else d_cpa
     s_r = range_score(d_safe, p)
     s_theta = pose_score(a_cpa, b_cpa)
-    clear = p.pose_cutoff is not None and d_safe >= p.pose_cutoff
+    clear = p.pose_cutoff is not None and d_safe >= p.pose_cutoff - TOL_M
     if clear:
         s_theta = 1.0
     safety = 0.0 if collision else _clip01(p.w_range * s_r + p.w_pose * s_theta)
@@ -494,7 +502,8 @@ def _verdict(s, p: ThresholdPreset, t, own, chi_u, speed, rate_chi, rate_u, v_os
     f_chi = max(0.0, 1.0 - (dchi_abs / p.course_app) ** 2)
     du_abs = max(inc, red)
     du_rel = du_abs / u0 if u0 > 1e-6 else 0.0
-    f_u = 0.0 if du_abs >= p.speed_app_abs else max(0.0, 1.0 - (du_rel / p.speed_app_rel) ** 2)
+    f_u = (0.0 if du_abs >= p.speed_app_abs - TOL
+           else max(0.0, 1.0 - (du_rel / p.speed_app_rel) ** 2))
     p_na = p.r_max * f_chi * f_u
     p_na_chi = p.r_max * f_chi
     s16 = _clip01(safety * (1.0 - p_delay) * (1.0 - p_na))
@@ -520,11 +529,15 @@ def _verdict(s, p: ThresholdPreset, t, own, chi_u, speed, rate_chi, rate_u, v_os
     r_w = rng[w]
     tc, dc = cpa(rel[w], ts.vel[w] - v_os[w], future=False)
     pred = dc - (0.5 * (own_L + L) if p.distance_measure == "hull" else 0.0)
-    failing = (r_w <= p.r_stage3) & (pred < p.r_pref) & (tc > 0)
-    permitted = np.maximum.accumulate(failing) | (r_w <= p.r_stage4)
+    failing = (r_w <= p.r_stage3 + TOL_M) & (pred < p.r_pref - TOL_M) & (tc > TOL)
+    permitted = np.maximum.accumulate(failing) | (r_w <= p.r_stage4 + TOL_M)
     t_w = t[w]
-    # Excused: the own ship's manoeuvre began while it had to give way to another ship.
-    excused = manoeuvred and any(a <= t_act <= b for a, b in other_give_way)
+    # Excused: the own ship's manoeuvre began while it had to give way to another ship. A port
+    # turn is excused only for an overtaking obligation (either side is lawful there): for a
+    # head-on or crossing one it is no required give-way action, and 17(c) stands.
+    during = [sit for a, b, sit in other_give_way if manoeuvred and a <= t_act <= b]
+    excused = bool(during)
+    port_excused = enc.OVERTAKING in during
     keep = ~permitted
     if situation in enc.STAND_ON and not excused and np.any(keep):
         obl_chi = float(np.max(np.abs(dchi[keep])))
@@ -535,9 +548,9 @@ def _verdict(s, p: ThresholdPreset, t, own, chi_u, speed, rate_chi, rate_u, v_os
     p_dchi = p.r_max * _ramp(obl_chi, p)
     m_up = (u0 / (u0 + obl_up)) ** 2 if u0 > 1e-6 else 1.0
     p_down = p.r_max * obl_down / u0 if u0 > 1e-6 else 0.0
-    outside_cq = r_w > p.r_stage4
+    outside_cq = r_w > p.r_stage4 + TOL_M
     port_out = float(np.max(np.maximum(-dchi[outside_cq], 0.0))) if np.any(outside_cq) else 0.0
-    if excused:  # the turn is the other obligation's, judged there; 17(c) concerns 17(a)(ii)
+    if port_excused:  # the turn is the other obligation's, judged there
         port_out = 0.0
     p_port = (p.gamma_port_turn * _ramp(port_out, p) if situation == enc.CROSSING_STAND_ON
               else 0.0)
@@ -546,9 +559,9 @@ def _verdict(s, p: ThresholdPreset, t, own, chi_u, speed, rate_chi, rate_u, v_os
     safety_so = 0.0 if collision else s_r
     s17 = _clip01((safety_so - p_dchi) * m_up - p_down - p_port)
     stand_on_manoeuvre = bool(
-        situation in enc.STAND_ON and (obl_chi >= p.stand_on_course_tol
+        situation in enc.STAND_ON and (obl_chi >= p.stand_on_course_tol - TOL_DEG
                                        or (u0 > 1e-6 and max(obl_up, obl_down) / u0
-                                           >= p.stand_on_speed_tol)))
+                                           >= p.stand_on_speed_tol - TOL)))
     k_perm = np.flatnonzero(permitted)
     t_perm = float(t_w[k_perm[0]]) if k_perm.size else NAN
 
@@ -564,12 +577,13 @@ def _verdict(s, p: ThresholdPreset, t, own, chi_u, speed, rate_chi, rate_u, v_os
     colreg_score = min(scores[r] for r in rules) if rules else safety
     violations = {
         "collision": bool(collision),
-        "near_miss": bool(d_safe < p.r_nm),
+        "near_miss": bool(d_safe < p.r_nm - TOL_M),
         "starboard_to_starboard": bool(situation == enc.HEAD_ON and b_cpa > 0
                                        and not collision),
-        "crossed_ahead": bool(situation == enc.CROSSING_GIVE_WAY and crossed == "ahead"),
+        "crossed_ahead": bool(situation == enc.CROSSING_GIVE_WAY and crossed == "ahead"
+                              and not collision),
         "stand_on_port_turn": bool(situation == enc.CROSSING_STAND_ON
-                                   and port_out >= p.port_turn_limit),
+                                   and port_out >= p.port_turn_limit - TOL_DEG),
         "stand_on_manoeuvre": stand_on_manoeuvre,
     }
     hard = any(violations.values())
@@ -597,7 +611,7 @@ def _verdict(s, p: ThresholdPreset, t, own, chi_u, speed, rate_chi, rate_u, v_os
         stand_on_excused=bool(excused and situation in enc.STAND_ON),
         scores=scores, penalties=penalties, rules=rules,
         colreg_score=float(colreg_score), violations=violations, hard_violation=bool(hard),
-        compliant=bool(colreg_score >= p.compliance_threshold and not hard),
+        compliant=bool(colreg_score >= p.compliance_threshold - TOL and not hard),
         thesis_pass=bool(thesis),
     )
 
@@ -639,7 +653,7 @@ class OnlineJudge:
         rel = pos - own[:2]
         rng = np.hypot(rel[:, 0], rel[:, 1])
         clr = np.full(n, np.nan)
-        close = np.flatnonzero(rng <= p.r_stage2)
+        close = np.flatnonzero(rng <= p.r_stage2 + TOL_M)
         if close.size:
             clr[close] = hull_clearance(np.repeat(own[None, :2], close.size, 0),
                                         np.full(close.size, own[2]), self.own_length,

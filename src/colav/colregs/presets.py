@@ -51,7 +51,7 @@ class ThresholdPreset:
     r_stage4: float = 300.0
     """Close quarters: action in extremis is allowed to the stand-on vessel (17(b)) [m]."""
     # -- risk of collision (rule 7) -------------------------------------------------------------
-    r_risk: float = 500.0
+    r_risk: float = 351.0
     """A target is a COLREG encounter only if its no-action passing distance at the latch
     (both ships keep course and speed; hull to hull or centre to centre, by
     ``distance_measure``) is below this [m]."""
@@ -158,7 +158,8 @@ def colav_preset(hull_length: float = 12.55, speed: float = 10.0) -> ThresholdPr
 
     * clearances ``r_col, r_nm, r_min, r_pref = 2, 4, 8, 16 L`` (25/50/100/200 m for L = 12.55;
       the colav-simulator small-vessel ladder 30/50/100/190 m is the same ladder for a ~12 m boat);
-      the risk-of-collision gate ``r_risk = 40 L`` (502 m: 2.5 r_pref);
+      the risk-of-collision gate ``r_risk = 28 L`` (351 m, 1.75 r_pref: calibrated on the case
+      library, whose expert reading has a 300 m no-action pass a risk and a 400 m one none);
     * ranges in seconds of own-ship travel, independent of the sensor: latch
       ``r_stage2 = 300 s x U`` (3 km, twice the 1.5 km sensor range: the encounter has started
       before the own ship can see the target, as in AIS recordings and the standard suites),
@@ -174,7 +175,7 @@ def colav_preset(hull_length: float = 12.55, speed: float = 10.0) -> ThresholdPr
     return ThresholdPreset(
         name="colav", distance_measure="hull",
         r_stage2=300.0 * U, r_stage3=100.0 * U, r_stage4=30.0 * U, r_early=150.0 * U,
-        r_risk=40 * L, t_risk=1200.0,
+        r_risk=28 * L, t_risk=1200.0,
         r_col=2 * L, r_nm=4 * L, r_min=8 * L, r_pref=16 * L, pose_cutoff=16 * L,
         speed_md=0.02 * U, speed_app_abs=0.5 * U, compliance_threshold=0.75,
     )
@@ -183,7 +184,7 @@ def colav_preset(hull_length: float = 12.55, speed: float = 10.0) -> ThresholdPr
 _MINNE = ThresholdPreset(
     name="minne2017", distance_measure="centre",
     r_stage2=2500.0, r_stage3=1100.0, r_stage4=200.0, delay_model="relative", r_early=2500.0,
-    r_risk=500.0, t_risk=1200.0,
+    r_risk=350.0, t_risk=1200.0,
     head_on_angle=13.0, crossing_alpha_crit=-10.0,
     r_pref=100.0, r_min=100.0, r_nm=50.0, r_col=30.0, gamma_min=0.0, gamma_nm=0.4,
     gamma_col=0.6, pose_cutoff=None, starboard_limit=10.0, course_rate_eps=0.3, gamma_nsm=0.5,
