@@ -320,9 +320,9 @@ def test_stand_on_speed_and_course_changes_before_the_give_way_vessel_fails():
     ts = straight_target(T, 2600.0, -1560.0, 90.0, 6.0)
     slow = judge1(own_track(T, t_speed=50, speed_factor=0.5), ts)
     assert slow.situation == enc.CROSSING_STAND_ON
-    assert slow.violations["stand_on_manoeuvre"] and not slow.compliant
+    assert slow.stand_on_manoeuvre and not slow.compliant
     stbd = judge1(own_track(T, t_turn=50, turn_deg=35.0), ts)
-    assert stbd.violations["stand_on_manoeuvre"] and not stbd.violations["stand_on_port_turn"]
+    assert stbd.stand_on_manoeuvre and not stbd.violations["stand_on_port_turn"]
     assert not stbd.compliant
     port = judge1(own_track(T, t_turn=50, turn_deg=-35.0), ts)
     assert port.violations["stand_on_port_turn"] and not port.compliant
@@ -338,7 +338,7 @@ def test_stand_on_may_act_once_the_give_way_vessel_fails():
     late = judge1(own_track(T, t_turn=k700, turn_deg=45.0, rate_deg=3.0), ts)
     assert late.situation == enc.CROSSING_STAND_ON
     assert late.stand_on_action_permitted_time <= k700
-    assert not late.violations["stand_on_manoeuvre"] and not late.violations["stand_on_port_turn"]
+    assert not late.stand_on_manoeuvre and not late.violations["stand_on_port_turn"]
     late_port = judge1(own_track(T, t_turn=k700, turn_deg=-45.0, rate_deg=3.0), ts)
     assert late_port.violations["stand_on_port_turn"] and not late_port.compliant
     # Holding course to the end collides: 17(b) required action.
@@ -357,16 +357,16 @@ def test_give_way_obligation_to_another_ship_excuses_a_stand_on_manoeuvre():
     va, vb = judge_tracks(t, own, np.stack([a, b], 1), 12.55, [150.0, 150.0])
     assert va.situation == enc.CROSSING_GIVE_WAY and va.compliant
     assert vb.situation == enc.CROSSING_STAND_ON and vb.stand_on_excused
-    assert not vb.violations["stand_on_manoeuvre"]
+    assert not vb.stand_on_manoeuvre
     # Alone, the same turn towards the second ship is a stand-on violation.
     alone = judge_tracks(t, own, b[:, None], 12.55, [150.0])[0]
-    assert not alone.stand_on_excused and alone.violations["stand_on_manoeuvre"]
+    assert not alone.stand_on_excused and alone.stand_on_manoeuvre
     # A port turn is no required give-way action in a crossing: it still breaks 17(c) towards
     # the ship on the port side (and crosses ahead of the first).
     wrong = own_track(T, t_turn=40, turn_deg=-35.0)
     wa, wb = judge_tracks(t, wrong, np.stack([a, b], 1), 12.55, [150.0, 150.0])
     assert wa.violations["crossed_ahead"] and wb.stand_on_excused
-    assert wb.violations["stand_on_port_turn"] and not wb.violations["stand_on_manoeuvre"]
+    assert wb.violations["stand_on_port_turn"] and not wb.stand_on_manoeuvre
 
 
 def test_ahead_astern_from_the_target_crossing_the_own_heading_line():

@@ -65,8 +65,10 @@ exactly 1500 m) gets the same verdict in every rotation, whatever the rounding o
 coordinates."""
 
 VIOLATIONS = ("collision", "near_miss", "starboard_to_starboard", "crossed_ahead",
-              "stand_on_port_turn", "stand_on_manoeuvre")
-"""Keys of :attr:`EncounterVerdict.violations` (the hard violations; docs/colregs.md)."""
+              "stand_on_port_turn")
+"""Keys of :attr:`EncounterVerdict.violations`: the published set of hard violations (Minne
+2017 / Hagen 2023; docs/colregs.md). colav's rule-17(a)(i) flag is the separate attribute
+:attr:`EncounterVerdict.stand_on_manoeuvre`; both count in ``hard_violation``."""
 
 
 class ManoeuvreBeforeLatchWarning(UserWarning):
@@ -129,6 +131,9 @@ class EncounterVerdict:
     """First time at which the stand-on vessel may act (17(a)(ii) or 17(b)) [s]."""
     stand_on_excused: bool = False
     """The own ship, stand-on here, had a give-way obligation to another ship meanwhile."""
+    stand_on_manoeuvre: bool = False
+    """Hard violation of rule 17(a)(i): a course or speed change as stand-on vessel before the
+    give-way vessel could be seen to fail (colav's addition to the published flags)."""
     scores: dict = field(default_factory=dict)
     penalties: dict = field(default_factory=dict)
     rules: tuple = ()
@@ -584,9 +589,8 @@ def _verdict(s, p: ThresholdPreset, t, own, chi_u, speed, rate_chi, rate_u, v_os
                               and not collision),
         "stand_on_port_turn": bool(situation == enc.CROSSING_STAND_ON
                                    and port_out >= p.port_turn_limit - TOL_DEG),
-        "stand_on_manoeuvre": stand_on_manoeuvre,
     }
-    hard = any(violations.values())
+    hard = any(violations.values()) or stand_on_manoeuvre
     if s["geometric"] == enc.HEAD_ON:
         thesis = not collision and b_cpa < 0
     elif s["geometric"] in (enc.CROSSING_GIVE_WAY, enc.CROSSING_STAND_ON):
@@ -609,6 +613,7 @@ def _verdict(s, p: ThresholdPreset, t, own, chi_u, speed, rate_chi, rate_u, v_os
         speed_reduction=red, passing_side="port" if b_cpa < 0 else "starboard", crossed=crossed,
         bow_crossing_range=bcr, stand_on_action_permitted_time=t_perm,
         stand_on_excused=bool(excused and situation in enc.STAND_ON),
+        stand_on_manoeuvre=stand_on_manoeuvre,
         scores=scores, penalties=penalties, rules=rules,
         colreg_score=float(colreg_score), violations=violations, hard_violation=bool(hard),
         compliant=bool(colreg_score >= p.compliance_threshold - TOL and not hard),

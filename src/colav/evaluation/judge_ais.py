@@ -419,6 +419,8 @@ def markdown_table(result: JudgeResult) -> str:
             cells += [f"not judged: {r.note}"] + ["—"] * (len(head) - 3)
         else:
             viol = [k for k, x in (getattr(v, "violations", None) or {}).items() if x]
+            if getattr(v, "stand_on_manoeuvre", False):
+                viol.append("stand_on_manoeuvre")
             situation = _cell(v.situation)
             reason = getattr(v, "situation_reason", None)
             if reason and v.situation in ("none", None):
