@@ -65,8 +65,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                     "every .npz below it, writing OUT_<episode>.<ext> per episode. Figures: "
                     "OUT (full-trajectory overview) and OUT_snippets (one panel per encounter: "
                     "own ship blue, target ships red, dotted outlines LAG steps earlier). "
-                    "Needs the render extra (pip install \"colav[render]\"); .mp4 also needs "
-                    "the video extra (pip install \"colav[video]\").")
+                    "Needs the render extra (pip install \"colav-drl[render]\"); .mp4 also needs "
+                    "the video extra (pip install \"colav-drl[video]\").")
     p.add_argument("episodes", help="an episode .npz file or a directory of them")
     p.add_argument("--video", metavar="OUT", help="write a video: OUT.mp4 or OUT.gif")
     p.add_argument("--figure", metavar="OUT", help="write figures: OUT.png, OUT.pdf or OUT.svg")

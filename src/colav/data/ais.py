@@ -14,7 +14,7 @@ Formats (``load_ais(path, fmt="auto")`` detects them from the header line)
     ``marinecadastre``  MarineCadastre.gov / NOAA CSV (``MMSI, BaseDateTime, LAT, LON, SOG, COG,
                         Heading, VesselName, ..., Length``).
     ``nmea``            raw ``!AIVDM``/``!AIVDO`` sentences, decoded with the optional ``pyais``
-                        (``pip install colav[ais]``). Each line needs a time: an NMEA 4.10 tag block
+                        (``pip install colav-drl[ais]``). Each line needs a time: an NMEA 4.10 tag block
                         ``\c:<unix s>``, a leading ISO 8601 or unix time, or a trailing ``,<unix s>``.
 
 All times become UTC seconds since 1970; SOG stays in knots, COG/heading in degrees true; AIS
@@ -396,7 +396,7 @@ def _load_nmea(path: Path) -> AISReports:
         from pyais.exceptions import AISBaseException  # type: ignore
     except ImportError:
         raise ImportError(f"reading raw NMEA AIS ({path}) needs the optional package pyais: "
-                          f"pip install 'colav[ais]' (or pip install pyais)") from None
+                          f"pip install 'colav-drl[ais]' (or pip install pyais)") from None
     ids, ts, lats, lons, sogs, cogs, heads, lens = [], [], [], [], [], [], [], []
     names, types, static_len, lines = {}, {}, {}, []
     pending: dict = {}

@@ -70,7 +70,7 @@ def _mpl():
         import matplotlib
     except ImportError as exc:
         raise ImportError('figures need matplotlib; install the render extra with: '
-                          'pip install "colav[render]"') from exc
+                          'pip install "colav-drl[render]"') from exc
     return matplotlib
 
 

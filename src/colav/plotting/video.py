@@ -15,9 +15,9 @@ Each frame is drawn by :class:`colav.rendering.Renderer2D` (the same view as the
 * land is drawn when the record's ``meta["map"]`` region can be loaded (see
   :func:`colav.plotting.trajectories.load_land`), and also used by the recomputed rays.
 
-Writers: ``.mp4`` needs ``imageio`` and ``imageio-ffmpeg`` (``pip install "colav[video]"``);
+Writers: ``.mp4`` needs ``imageio`` and ``imageio-ffmpeg`` (``pip install "colav-drl[video]"``);
 ``.gif`` is written with Pillow (installed with matplotlib, i.e. the render extra, and with
-imageio). Frames need pygame (``pip install "colav[render]"``).
+imageio). Frames need pygame (``pip install "colav-drl[render]"``).
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ import numpy as np
 
 from colav.world.snapshot import clip_land, hull_vertices, snapshot_from_arrays
 
-VIDEO_HINT = 'pip install "colav[video]"'
+VIDEO_HINT = 'pip install "colav-drl[video]"'
 """Command that installs the video extra (imageio, imageio-ffmpeg)."""
 
 

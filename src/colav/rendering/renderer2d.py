@@ -26,7 +26,7 @@ Panel
     closeness and a colour legend.
 
 pygame is imported when a :class:`Renderer2D` is created. Without it
-:class:`MissingRenderExtra` names the install command ``pip install "colav[render]"``.
+:class:`MissingRenderExtra` names the install command ``pip install "colav-drl[render]"``.
 """
 
 from __future__ import annotations
@@ -49,7 +49,7 @@ FRAME_SHAPE = (FRAME_HEIGHT, FRAME_WIDTH, 3)
 """Shape of every ``rgb_array`` frame (height, width, RGB); dtype uint8."""
 MAP_SIZE = 600
 """Side of the square map area [px] (the rest of the width is the text panel)."""
-INSTALL_HINT = 'pip install "colav[render]"'
+INSTALL_HINT = 'pip install "colav-drl[render]"'
 """Command that installs the rendering extra (pygame and matplotlib)."""
 
 

@@ -12,7 +12,7 @@ try:
 except ImportError as exc:  # pragma: no cover - exercised only without the extra
     raise ImportError(
         "colav.training needs the train extra: pip install \"torch==2.13.0\" "
-        "&& pip install \"colav[train]\"") from exc
+        "&& pip install \"colav-drl[train]\"") from exc
 
 from colav.training.config import TrainConfig, load_hyperparams
 from colav.training.ppo import resume, train
