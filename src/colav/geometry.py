@@ -26,6 +26,19 @@ def wrap_angle(angle):
     return (np.asarray(angle) + np.pi) % TWO_PI - np.pi
 
 
+def velocity_over_ground(psi, u, v):
+    """World velocity ``(north, east)`` [m/s] of a ship with heading ``psi`` [rad] and body
+    surge ``u`` / sway ``v`` [m/s] (the body y axis points to starboard): ``R(psi) @ (u, v)``.
+    Scalars give a tuple of floats, arrays a tuple of arrays. The one own-velocity function of
+    colav (thesis Eq. 2.1.7 gives the course ``psi + atan2(v, u)`` of the same vector)."""
+    if isinstance(psi, float | int) and isinstance(u, float | int) and isinstance(v, float | int):
+        c, s = math.cos(psi), math.sin(psi)
+        return u * c - v * s, u * s + v * c
+    psi, u, v = np.asarray(psi, float), np.asarray(u, float), np.asarray(v, float)
+    c, s = np.cos(psi), np.sin(psi)
+    return u * c - v * s, u * s + v * c
+
+
 def heading_of(dx, dy):
     """Direction (rad, clockwise from north) of the vector (dx north, dy east)."""
     if isinstance(dx, float | int) and isinstance(dy, float | int):

@@ -32,6 +32,8 @@ import math
 
 import numpy as np
 
+from colav.geometry import wrap_angle
+
 HEAD_ON = "head_on"
 CROSSING_GIVE_WAY = "crossing_give_way"
 CROSSING_STAND_ON = "crossing_stand_on"
@@ -55,11 +57,8 @@ APPLICABLE_RULES = {
 """Rule scores that make up the encounter's COLREG score (their minimum)."""
 
 
-def wrap(a):
-    """Wrap radians to [-pi, pi)."""
-    if isinstance(a, float | int):
-        return (a + math.pi) % (2 * math.pi) - math.pi
-    return (np.asarray(a, float) + np.pi) % (2 * np.pi) - np.pi
+wrap = wrap_angle
+"""Wrap radians to [-pi, pi) (:func:`colav.geometry.wrap_angle`, the one wrap of colav)."""
 
 
 def bearings(p, psi_os, psi_ts):

@@ -54,6 +54,7 @@ import numpy as np
 from colav.colregs import encounters as enc
 from colav.colregs.cpa import cpa, hull_clearance, segment_min_distance, straight_line_clearance
 from colav.colregs.presets import ThresholdPreset, get_preset
+from colav.geometry import velocity_over_ground
 
 NAN = float("nan")
 
@@ -208,9 +209,8 @@ def _clip01(x: float) -> float:
 def own_kinematics(own):
     """Course over ground [rad], speed [m/s] and world velocity ``(T, 2)`` from ``own (T, 6)``."""
     own = np.asarray(own, float)
-    psi, u, v = own[:, 2], own[:, 3], own[:, 4]
-    vx = u * np.cos(psi) - v * np.sin(psi)
-    vy = u * np.sin(psi) + v * np.cos(psi)
+    psi = own[:, 2]
+    vx, vy = velocity_over_ground(psi, own[:, 3], own[:, 4])
     speed = np.hypot(vx, vy)
     chi = np.where(speed > 1e-6, np.arctan2(vy, vx), psi)
     return chi, speed, np.stack([vx, vy], -1)

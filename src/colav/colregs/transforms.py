@@ -19,6 +19,8 @@ import math
 
 import numpy as np
 
+from colav.geometry import wrap_angle
+
 
 def _rot(xy, angle):
     c, s = math.cos(angle), math.sin(angle)
@@ -29,19 +31,15 @@ def _rot(xy, angle):
     return out
 
 
-def _wrap(a):
-    return (np.asarray(a, float) + np.pi) % (2 * np.pi) - np.pi
-
-
 def rotate_record(rec, angle: float):
     own = np.array(rec.own, float)
     own[:, :2] = _rot(own[:, :2], angle)
-    own[:, 2] = _wrap(own[:, 2] + angle)
+    own[:, 2] = wrap_angle(own[:, 2] + angle)
     circles = np.array(rec.circles, float).reshape(-1, 3)
     circles[:, :2] = _rot(circles[:, :2], angle)
     return dataclasses.replace(
         rec, own=own, ship_pos=_rot(rec.ship_pos, angle), ship_vel=_rot(rec.ship_vel, angle),
-        ship_heading=_wrap(np.asarray(rec.ship_heading, float) + angle),
+        ship_heading=wrap_angle(np.asarray(rec.ship_heading, float) + angle),
         path=_rot(rec.path, angle), circles=circles, meta=dict(rec.meta))
 
 
@@ -54,7 +52,7 @@ def _flip(xy):
 def mirror_record(rec):
     own = np.array(rec.own, float)
     own[:, 1] *= -1.0
-    own[:, 2] = _wrap(-own[:, 2])
+    own[:, 2] = wrap_angle(-own[:, 2])
     own[:, 4] *= -1.0
     own[:, 5] *= -1.0
     actions = np.array(rec.actions, float)
@@ -65,5 +63,5 @@ def mirror_record(rec):
     return dataclasses.replace(
         rec, own=own, actions=actions, cte=-np.asarray(rec.cte, float),
         ship_pos=_flip(rec.ship_pos), ship_vel=_flip(rec.ship_vel),
-        ship_heading=_wrap(-np.asarray(rec.ship_heading, float)), path=_flip(rec.path),
+        ship_heading=wrap_angle(-np.asarray(rec.ship_heading, float)), path=_flip(rec.path),
         circles=circles, meta=dict(rec.meta))

@@ -48,6 +48,7 @@ from dataclasses import dataclass
 from typing import NamedTuple
 
 from colav.dynamics.integrators import INTEGRATORS
+from colav.geometry import velocity_over_ground, wrap_angle
 
 
 @dataclass(frozen=True)
@@ -122,8 +123,7 @@ class VesselState(NamedTuple):
     @property
     def velocity(self) -> tuple[float, float]:
         """World-frame velocity (north, east) [m/s]."""
-        c, s = math.cos(self.psi), math.sin(self.psi)
-        return (self.u * c - self.v * s, self.u * s + self.v * c)
+        return velocity_over_ground(self.psi, self.u, self.v)
 
 
 @dataclass(frozen=True)
@@ -257,7 +257,7 @@ class VesselModel:
 
         for _ in range(n_sub):
             y = self._integrate(f, y, h)
-        psi = (y[2] + math.pi) % (2.0 * math.pi) - math.pi
+        psi = wrap_angle(y[2])
         return VesselState(y[0], y[1], psi, y[3], y[4], y[5])
 
     # -- analytic helpers (used by tests and docs) ----------------------------------------------

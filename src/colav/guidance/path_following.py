@@ -17,6 +17,7 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
+from colav.geometry import wrap_angle
 from colav.world.path import Path
 
 
@@ -29,10 +30,6 @@ class NavFeatures(NamedTuple):
     goal_distance: float
 
 
-def _wrap(a: float) -> float:
-    return (a + math.pi) % (2.0 * math.pi) - math.pi
-
-
 def navigate(path: Path, x: float, y: float, psi: float, s_prev: float | None,
              lookahead: float, window: float = 300.0) -> NavFeatures:
     """Compute :class:`NavFeatures` for a vessel at (x, y) with heading ``psi``."""
@@ -40,7 +37,7 @@ def navigate(path: Path, x: float, y: float, psi: float, s_prev: float | None,
     eps = path.cross_track_error(x, y, s)
     s_la = min(path.length, s + lookahead)
     xl, yl = path.position(s_la)
-    psi_tilde = _wrap(math.atan2(yl - y, xl - x) - psi)
-    psi_la = _wrap(path.angle(s_la) - psi)
+    psi_tilde = wrap_angle(math.atan2(yl - y, xl - x) - psi)
+    psi_la = wrap_angle(path.angle(s_la) - psi)
     xe, ye = path.end
     return NavFeatures(s, eps, psi_tilde, psi_la, s / path.length, math.hypot(xe - x, ye - y))

@@ -22,6 +22,8 @@ import math
 import numpy as np
 from scipy.interpolate import PchipInterpolator
 
+from colav.geometry import wrap_angle
+
 
 class Path:
     """Arc-length parameterised smooth curve through waypoints.
@@ -83,7 +85,7 @@ class Path:
         i, w = self._locate(s)
         a = self.angle_table
         val = a[i] + w * (a[i + 1] - a[i])
-        return (val + math.pi) % (2.0 * math.pi) - math.pi
+        return wrap_angle(val)
 
     def positions(self, s) -> np.ndarray:
         """Vectorised :meth:`position`: array ``(..., 2)``."""
