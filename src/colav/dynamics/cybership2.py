@@ -11,7 +11,8 @@ sway to starboard, yaw rate clockwise), generalised force :math:`\tau = [X, Y, N
 Two parameter sets are provided:
 
 ``"reduced"`` (default)
-    The model the thesis agents were trained on (gym-auv, see ``anchor-gym-auv.md`` §1.2): linear
+    The model the thesis agents were trained on (gym-auv, github.com/EivMeyer/gym-auv,
+    ``gym_auv/objects/vessel.py``; Heiberg's fork github.com/amalih/gym-auv is the same): linear
     damping :math:`X_u, Y_v, Y_r, N_v, N_r` and only the rigid-body Coriolis terms
     :math:`m u r` (sway) and :math:`m x_g u r` (yaw). Surge is decoupled:
     :math:`(m - X_{\dot u})\dot u = X - (-X_u) u`.
@@ -57,15 +58,18 @@ class VesselConfig:
 
     model: str = "reduced"
     """Parameter set: ``"reduced"`` (thesis agents, gym-auv) or ``"full"`` (Skjetne et al. 2004)
-    [-]. Source: issue 1; anchor-gym-auv.md §1.2."""
+    [-]. Source: the thesis agents' model, gym-auv ``gym_auv/objects/vessel.py``."""
     length_scale: float = 10.0
     """Metres per model-scale metre; time is not scaled [m/m]. Source: thesis Table 3.3.2
-    (U_max 10 m/s) with the model's 1 m/s top speed; anchor-gym-auv.md §0."""
+    (U_max 10 m/s) with the model's 1 m/s top speed (gym-auv works in units of 10 m: its
+    reporting multiplies plot ticks by 10, ``gym_auv/reporting.py``)."""
     thrust_max: float = 2.0
-    """Maximum surge thrust at model scale [N]. Source: gym-auv ``thrust_max_auv`` (anchor §1.3),
+    """Maximum surge thrust at model scale [N]. Source: gym-auv ``thrust_max_auv``
+    (``gym_auv/__init__.py``),
     gives u_ss = 1 m/s model = 10 m/s full scale with the reduced model."""
     moment_max: float = 0.15
-    """Maximum yaw moment at model scale [N m]. Source: gym-auv ``moment_max_auv`` (anchor §1.3)."""
+    """Maximum yaw moment at model scale [N m]. Source: gym-auv ``moment_max_auv``
+    (``gym_auv/__init__.py``)."""
     hull_length: float = 12.55
     """Own-ship hull length overall, used for collision geometry and L_pp [m]. Source:
     CyberShip II length 1.255 m (Skjetne et al. 2004) x length_scale."""
@@ -73,7 +77,8 @@ class VesselConfig:
     """Own-ship hull beam [m]. Source: CyberShip II beam 0.29 m (Skjetne et al. 2004) x
     length_scale."""
     integrator: str = "rk4"
-    """Fixed-step integrator name: ``"rk4"`` or ``"euler"`` [-]. Source: issue 1 (RK4 or better)."""
+    """Fixed-step integrator name: ``"rk4"`` or ``"euler"`` [-]. Source: colav choice (RK4:
+    fourth order at the same step as gym-auv's integrator)."""
     sim_dt: float = 1.0
     """Integrator step [s]. Source: colav choice. The reduced model's fastest eigenvalue is
     |lambda| = 0.31 1/s at full speed, so RK4 at 1 s has |lambda h| = 0.31; over a 120 s
@@ -157,7 +162,8 @@ class _Coefficients:
 
 
 _PARAMS: dict[str, _Coefficients] = {
-    # gym-auv (anchor §1.1/§1.2): linear damping, partial Coriolis.
+    # gym-auv (gym_auv/objects/vessel.py, gym_auv/utils/constants.py): linear damping, partial
+    # Coriolis.
     "reduced": _Coefficients(X_u=-2.0, Y_v=-7.0, Y_r=-0.1, N_v=-0.1, N_r=-0.5),
     # Skjetne et al. (2004), Table of identified CyberShip II parameters.
     "full": _Coefficients(

@@ -42,10 +42,11 @@ class SensorConfig:
     """Logistic partition steepness gamma_C of Eq. 3.3.2 [-]. Source: the caption's 0.13 is a typo
     (with the printed, un-normalised formula it leaves sectors empty; with ours it gives a
     uniform partition, not the bow-dense one of Fig. 3.3.1); 10 reproduces Fig. 3.3.1 and the
-    predecessor's sector sizes (anchor §3.3). See docs/sensing.md."""
+    predecessor's sector sizes (gym-auv ``gym_auv/objects/vessel.py``). See docs/sensing.md."""
     feasibility_width: float = 25.1
     """Width W that an opening must exceed in feasibility pooling [m]. Source: thesis App. A names
-    the vessel width; the author's gym-auv fork used 2 x 1.255 units = 25.1 m (anchor §3.4). The
+    the vessel width; the author's gym-auv fork (github.com/amalih/gym-auv) used
+    2 x 1.255 units = 25.1 m. The
     physical 2.9 m beam would make pooling inert (one 2-degree ray gap is 3.5 m wide at 100 m)."""
     moving_pooling: str = "nearest"
     """How a sector pools target-ship returns [-]: "nearest" (the nearest ship return caps the

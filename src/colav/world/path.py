@@ -147,7 +147,8 @@ def random_training_path(rng: np.random.Generator, length: float = 8000.0,
                          lateral_std: float = 0.1) -> Path:
     """Random smooth path of roughly ``length`` metres (training scenario).
 
-    Modelled on the predecessor's ``RandomCurveThroughOrigin`` (anchor §2.2) with its bugs
+    Modelled on the predecessor's ``RandomCurveThroughOrigin`` (gym-auv,
+    ``gym_auv/objects/path.py``) with its bugs
     removed: the start point lies at ``length/2`` from the origin in a uniformly random direction
     and the end point opposite it; 1-4 interior waypoints are spaced evenly on that chord and
     displaced perpendicular to it by ``N(0, (lateral_std * length)^2)``. All draws come from ``rng``.
