@@ -21,3 +21,14 @@ def test_demo_report(tmp_path):
         assert scenario in text
     figures = [ln.split("](")[1].rstrip(")") for ln in text.splitlines() if ln.startswith("![")]
     assert figures and all((report.parent / f).exists() for f in figures)
+
+
+def test_python_m_colav_demo_is_the_cli_command():
+    """``python -m colav.demo`` used to crash at once (it passed no arguments to the CLI)."""
+    import subprocess
+    import sys
+
+    r = subprocess.run([sys.executable, "-m", "colav.demo", "--help"], capture_output=True,
+                       text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert "usage: colav demo" in r.stdout and "--episodes" in r.stdout

@@ -118,5 +118,7 @@ def main_cli(args) -> int:
     return 0
 
 
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main_cli(None))
+if __name__ == "__main__":  # ``python -m colav.demo [options]`` = ``colav demo [options]``
+    from colav.cli import main
+
+    sys.exit(main(["demo", *sys.argv[1:]]))
