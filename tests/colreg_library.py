@@ -23,6 +23,7 @@ import argparse
 import json
 import math
 import warnings
+from collections import Counter
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -398,6 +399,293 @@ def initial_geometry(scene: Scene, k: int) -> dict:
     dc = float(wrap180(math.degrees(g[2] - o[2])))
     return {"range": float(np.hypot(*p)), "beta": beta, "alpha": alpha, "course_diff": dc,
             "own_speed": float(o[3]), "target_speed": float(g[3])}
+
+
+# -- geometry checks of a case set (shared by the tests of every expert-labelled set) -----------
+# Each ``*_problems`` function returns one line per problem found (empty: the set passes); the
+# tests (tests/test_colreg_library.py, tests/test_colreg_validation.py) hand it to :func:`_fail`.
+RANGE_LIMITS = (2500.0, 3300.0)
+"""Initial centre range of every target [m]."""
+LABEL_VARIANTS = ("r000", "m000", "r290", "m200")
+"""Variants on which the flag labels are checked against the measured outcome (plain and mirrored
+base frame, one more rotation of each)."""
+
+
+def _fail(msgs: list[str], what: str, limit: int = 60) -> None:
+    """Fail the calling test with ``what``, the number of problems and the first ``limit``."""
+    if msgs:
+        import pytest
+
+        more = f"\n... and {len(msgs) - limit} more" if len(msgs) > limit else ""
+        pytest.fail(f"{what}: {len(msgs)}\n" + "\n".join(msgs[:limit]) + more)
+
+
+def _within(x: float, limits: tuple[float, float]) -> bool:
+    """``lo <= x <= hi``; a single value ``(v, v)`` is matched with :func:`math.isclose`."""
+    lo, hi = limits
+    return math.isclose(x, lo) if lo == hi else lo <= x <= hi
+
+
+def _plans(case: dict) -> list[tuple]:
+    """``(ship, plan)`` of the own ship (``"own"``) and of every target (its index)."""
+    return [("own", case["own"]["plan"])] + [(k, t["plan"]) for k, t in enumerate(case["targets"])]
+
+
+def format_problems(cases: list[dict]) -> list[str]:
+    """Format of a case set: unique ids, 2- and 3-target scenes, a note exactly on the
+    threshold-sensitive cases, and labels (plain and mirrored) that are complete and coherent:
+    one per target, episode verdict = all targets compliant, a rule cited, known situations,
+    the five flags, no compliant target with a hard flag, no collision without a near miss."""
+    bad = []
+    ids = Counter(c["id"] for c in cases)
+    bad += [f"{i}: id used {n} times" for i, n in ids.items() if n > 1]
+    n_targets = Counter(len(c["targets"]) for c in cases)
+    if not (n_targets[2] >= 2 and n_targets[3] >= 1):
+        bad.append(f"too few multi-target scenes: {dict(n_targets)} (want >= 2 with two "
+                   f"targets, >= 1 with three)")
+    for c in cases:
+        if c["threshold_sensitive"] != bool(c["threshold_note"].strip()):
+            bad.append(f"{c['id']}: threshold_sensitive {c['threshold_sensitive']} but "
+                       f"threshold_note {'given' if c['threshold_note'].strip() else 'empty'}")
+        for key in ("expected", "mirrored"):
+            e = c[key]
+            if len(e["targets"]) != len(c["targets"]):
+                bad.append(f"{c['id']} {key}: {len(e['targets'])} labels for "
+                           f"{len(c['targets'])} targets")
+            if e["episode_compliant"] != all(t["compliant"] for t in e["targets"]):
+                bad.append(f"{c['id']} {key}: episode verdict != all targets compliant")
+            if "Rule" not in e["rationale"]:
+                bad.append(f"{c['id']} {key}: rationale cites no rule")
+            for t in e["targets"]:
+                if t["situation"] not in SITUATIONS:
+                    bad.append(f"{c['id']} {key}: unknown situation {t['situation']!r}")
+                if set(t["flags"]) != set(FLAGS):
+                    bad.append(f"{c['id']} {key}: flags {sorted(t['flags'])}")
+                if t["compliant"] and any(t["flags"].values()):
+                    bad.append(f"{c['id']} {key}: compliant with a hard flag")
+                if t["flags"].get("collision") and not t["flags"].get("near_miss"):
+                    bad.append(f"{c['id']} {key}: collision without near_miss")
+    return bad
+
+
+def mirror_label_problems(cases: list[dict]) -> list[str]:
+    """The hand-written mirror labels agree with what mirroring can and cannot change: give-way
+    and stand-on crossings swap, every other situation stays, and so do collision and near miss
+    (distances are kept)."""
+    bad = []
+    for c in cases:
+        for k, (b, m) in enumerate(zip(c["expected"]["targets"], c["mirrored"]["targets"],
+                                       strict=True)):
+            want = MIRROR_SITUATION.get(b["situation"], b["situation"])
+            if m["situation"] != want:
+                bad.append(f"{c['id']} T{k}: mirrored situation {m['situation']}, "
+                           f"expected {want}")
+            for f in ("collision", "near_miss"):
+                if m["flags"][f] != b["flags"][f]:
+                    bad.append(f"{c['id']} T{k}: mirrored {f} differs (distances are kept)")
+    return bad
+
+
+def scale_problems(cases: list[dict], own_speed: tuple[float, float],
+                   target_speed: tuple[float, float], target_length: tuple[float, float],
+                   own_length: float = OWN_LENGTH,
+                   initial_range: tuple[float, float] = RANGE_LIMITS,
+                   variants=None) -> list[str]:
+    """Scale of the ``variants`` (default: all 8): the own ship's length and speed, every
+    target's initial range, speed and length within the limits ``(lo, hi)`` (``(v, v)``:
+    exactly ``v``)."""
+    bad = []
+    for c in cases:
+        for v in variant_names() if variants is None else variants:
+            sc = scene_of(c, v)
+            if not (math.isclose(sc.own_length, own_length) and _within(sc.own[0, 3], own_speed)):
+                bad.append(f"{c['id']}/{v}: own ship {sc.own_length} m, {sc.own[0, 3]} m/s")
+            for k in range(sc.targets.shape[1]):
+                g = initial_geometry(sc, k)
+                if not _within(g["range"], initial_range):
+                    bad.append(f"{c['id']}/{v} T{k}: initial range {g['range']:.0f} m")
+                if not _within(g["target_speed"], target_speed):
+                    bad.append(f"{c['id']}/{v} T{k}: speed {g['target_speed']:.2f} m/s")
+                if not _within(sc.target_lengths[k], target_length):
+                    bad.append(f"{c['id']}/{v} T{k}: length {sc.target_lengths[k]} m")
+    return bad
+
+
+def no_action_cpa_problems(cases: list[dict]) -> list[str]:
+    """Every placement meets its intent: the no-action CPA in ``intended.no_action_cpa``, a
+    risk CPA (< 1 km) ahead in time, a ``bearing`` placement at its bearing, and the same
+    no-action CPA in a rotated and a mirrored variant."""
+    bad = []
+    for c in cases:
+        sc = scene_of(c, "r000")
+        for k, tg in enumerate(c["targets"]):
+            lo, hi = tg["intended"]["no_action_cpa"]
+            tc, dc = no_action_cpa(sc, k)
+            if not lo <= dc <= hi:
+                bad.append(f"{c['id']} T{k}: no-action CPA {dc:.1f} m not in [{lo}, {hi}]")
+            if tc <= 0 and dc < 1000.0:
+                bad.append(f"{c['id']} T{k}: the risk CPA lies in the past")
+            if tg["placement"]["mode"] == "bearing":
+                b = initial_geometry(sc, k)["beta"]
+                if abs(wrap180(b - tg["placement"]["bearing"])) > 1e-6:
+                    bad.append(f"{c['id']} T{k}: initial bearing {b:.3f}")
+            for v in ("r200", "m075"):
+                _, dv = no_action_cpa(scene_of(c, v), k)
+                if abs(dv - dc) > 1e-6:
+                    bad.append(f"{c['id']} T{k} {v}: no-action CPA {dv:.3f} != {dc:.3f}")
+    return bad
+
+
+def onset_problems(cases: list[dict], speed_up_apparent_from: float = math.inf) -> list[str]:
+    """Every planned action fires once, at its planned range (within 30 m below it) or time;
+    ``early`` onsets at 1.5-2.5 km, ``late`` ones inside 1 km; an ``apparent`` turn is >= 30
+    deg, a ``not_apparent`` one 10-15 deg, every turn at 1-3 deg/s; an ``apparent`` speed
+    change is to half the speed or less, or to ``speed_up_apparent_from`` times it or more."""
+    bad = []
+    for c in cases:
+        sc = scene_of(c, "r000")
+        for ship, plan in _plans(c):
+            for a in plan:
+                ev = [e for e in sc.events if e["ship"] == ship and e["action"] == a]
+                if len(ev) != 1:
+                    bad.append(f"{c['id']} {ship}: action {a} fired {len(ev)} times")
+                    continue
+                when = a["when"]
+                if "range_to" in when:
+                    ref = when["range_to"]
+                    r = ev[0]["ranges"][0 if ref == "own" else int(ref) + 1]
+                    if not when["below"] - 30.0 <= r <= when["below"]:
+                        bad.append(f"{c['id']} {ship}: onset at {r:.0f} m, planned "
+                                   f"{when['below']} m")
+                    if a["timing"] == "early" and not 1500.0 <= r <= 2500.0:
+                        bad.append(f"{c['id']} {ship}: 'early' onset at {r:.0f} m")
+                    if a["timing"] == "late" and not r < 1000.0:
+                        bad.append(f"{c['id']} {ship}: 'late' onset at {r:.0f} m")
+                elif not when["time"] <= ev[0]["time"] < when["time"] + DT:
+                    bad.append(f"{c['id']} {ship}: onset at {ev[0]['time']} s, planned "
+                               f"{when['time']} s")
+                mag = a["magnitude"]
+                if a["do"] == "turn":
+                    if mag == "apparent" and abs(a["by"]) < 30:
+                        bad.append(f"{c['id']} {ship}: 'apparent' turn of {a['by']} deg")
+                    if mag == "not_apparent" and not 10 <= abs(a["by"]) <= 15:
+                        bad.append(f"{c['id']} {ship}: 'not apparent' turn of {a['by']} deg")
+                    if not 1.0 <= a["rate"] <= 3.0:
+                        bad.append(f"{c['id']} {ship}: turn rate {a['rate']} deg/s")
+                elif mag == "apparent" and 0.5 < a["to_factor"] < speed_up_apparent_from:
+                    bad.append(f"{c['id']} {ship}: 'apparent' speed factor {a['to_factor']}")
+    return bad
+
+
+def track_problems(cases: list[dict]) -> list[str]:
+    """Every track turns at 3 deg/s at most and ends on its initial course and speed, or, where
+    actions that fired are held to the end (``until: never``), on the course and speed they
+    command."""
+    bad = []
+    for c in cases:
+        sc = scene_of(c, "r000")
+        plans = dict(_plans(c))
+        for ship, name, tr in [("own", "own", sc.own)] + [
+                (k, f"T{k}", sc.targets[:, k]) for k in range(sc.targets.shape[1])]:
+            rate = np.degrees(np.abs(np.diff(np.unwrap(tr[:, 2]))))
+            if rate.max() > 3.0 + 1e-9:
+                bad.append(f"{c['id']} {name}: course rate {rate.max():.2f} deg/s")
+            fired = [e["action"] for e in sc.events if e["ship"] == ship]
+            held = [a for a in plans[ship] if "never" in a.get("until", {}) and a in fired]
+            turn = sum(a["by"] for a in held if a["do"] == "turn")
+            factor = math.prod(a["to_factor"] for a in held if a["do"] == "speed")
+            d_end = abs(wrap180(math.degrees(tr[-1, 2] - tr[0, 2]) - turn))
+            du = tr[-1, 3] - factor * tr[0, 3]
+            if d_end > 1e-6 or abs(du) > 1e-6:
+                bad.append(f"{c['id']} {name}: ends {d_end:.1f} deg / {du:+.2f} m/s off its "
+                           f"{'commanded' if held else 'initial'} course/speed")
+    return bad
+
+
+def outcome_problems(cases: list[dict], variants=LABEL_VARIANTS) -> list[str]:
+    """Hard-flag labels against the library's own measurement of each scene (rectangular hulls,
+    never larger clearance than the judge's pointed outline): collision at clearance 0, near
+    miss under 50 m, starboard-to-starboard and crossed-ahead from the passing, a stand-on port
+    turn flagged exactly where the own ship turns to port as the only stand-on vessel, a
+    compliant target >= 200 m clear, and no clear case near a flag limit."""
+    bad = []
+    for c in cases:
+        for v in variants:
+            sc, exp = scene_of(c, v), expected_of(c, v)
+            own_turns = [a["by"] * (-1 if v[0] == "m" else 1) for a in c["own"]["plan"]
+                         if a["do"] == "turn"]
+            port_turn = any(b < 0 for b in own_turns)
+            for k, t in enumerate(exp["targets"]):
+                o = outcome(sc, k)
+                fl, sit, tag = t["flags"], t["situation"], f"{c['id']}/{v} T{k}"
+                col = o["clearance"] <= 0.0
+                if fl["collision"] != col:
+                    bad.append(f"{tag}: collision {fl['collision']}, clearance "
+                               f"{o['clearance']:.1f} m")
+                if fl["near_miss"] != (o["clearance"] < 50.0):
+                    bad.append(f"{tag}: near_miss {fl['near_miss']}, clearance "
+                               f"{o['clearance']:.1f} m")
+                sts = sit == "head_on" and not col and o["passing_side"] == "starboard"
+                if fl["starboard_to_starboard"] != sts:
+                    bad.append(f"{tag}: starboard_to_starboard {fl['starboard_to_starboard']}, "
+                               f"passed on {o['passing_side']}")
+                ahead = sit == "crossing_give_way" and not col and o["crossed"] == "ahead"
+                if fl["crossed_ahead"] != ahead:
+                    bad.append(f"{tag}: crossed_ahead {fl['crossed_ahead']}, crossed "
+                               f"{o['crossed']}")
+                if fl["stand_on_port_turn"] and not (sit == "crossing_stand_on" and port_turn):
+                    bad.append(f"{tag}: stand_on_port_turn without a stand-on port turn")
+                if len(exp["targets"]) == 1 and sit == "crossing_stand_on" and port_turn and \
+                        not fl["stand_on_port_turn"]:
+                    bad.append(f"{tag}: stand-on port turn not flagged")
+                if sit != "none" and t["compliant"] and o["clearance"] < 200.0:
+                    bad.append(f"{tag}: compliant but only {o['clearance']:.0f} m clear")
+                if not c["threshold_sensitive"] and (0.0 < o["clearance"] < 3.0
+                                                     or 40.0 < o["clearance"] < 65.0):
+                    bad.append(f"{tag}: clearance {o['clearance']:.1f} m too near a flag limit")
+    return bad
+
+
+def rule_situation(sc: Scene, k: int) -> str | None:
+    """Situation from the initial (no-action) geometry by the rule text, independent of any
+    judge: rule 7 risk (no-action CPA <= 300 m; >= 1 km none), rule 13 (more than 22.5 deg
+    abaft the beam, closing), rule 14 (nearly reciprocal: within 10 deg, target within 6 deg of
+    the bow), rule 15 otherwise. ``None`` in the grey zones."""
+    g = initial_geometry(sc, k)
+    _, dcpa = no_action_cpa(sc, k)
+    if dcpa >= 1000.0:
+        return "none"
+    if dcpa > 300.0:
+        return None
+    b, a = g["beta"], g["alpha"]
+    if abs(a) > 112.5 and g["own_speed"] > g["target_speed"]:
+        return "overtaking"
+    if abs(b) > 112.5 and g["target_speed"] > g["own_speed"]:
+        return "overtaken"
+    if abs(abs(g["course_diff"]) - 180.0) <= 10.0 and abs(b) <= 6.0:
+        return "head_on"
+    if 0.0 < b < 112.5:
+        return "crossing_give_way"
+    if -112.5 < b < 0.0:
+        return "crossing_stand_on"
+    return None
+
+
+def situation_problems(cases: list[dict], variants=("r000", "m000")) -> list[str]:
+    """Situation labels of the cases that are not threshold-sensitive against
+    :func:`rule_situation`."""
+    bad = []
+    for c in cases:
+        if c["threshold_sensitive"]:
+            continue
+        for v in variants:
+            sc = scene_of(c, v)
+            for k, t in enumerate(expected_of(c, v)["targets"]):
+                want = rule_situation(sc, k)
+                if want != t["situation"]:
+                    bad.append(f"{c['id']}/{v} T{k}: labelled {t['situation']}, rule text "
+                               f"gives {want}")
+    return bad
 
 
 # -- judging ------------------------------------------------------------------------------------

@@ -12,38 +12,27 @@ Two groups:
 from __future__ import annotations
 
 import math
-from collections import Counter
 
 import numpy as np
 import pytest
 
 import colreg_library as lib
+from colreg_library import _fail
 
 CASES = lib.load_cases()
 ENV_CASES = lib.load_env_cases()
 GIVE_WAY = ("head_on", "crossing_give_way", "overtaking")
 STAND_ON = ("crossing_stand_on", "overtaken")
-
-
-def _all_scenes():
-    for case in CASES:
-        for v in lib.variant_names():
-            yield case, v, lib.scene_of(case, v), lib.expected_of(case, v)
-
-
-def _fail(msgs: list[str], what: str, limit: int = 60) -> None:
-    if msgs:
-        more = f"\n... and {len(msgs) - limit} more" if len(msgs) > limit else ""
-        pytest.fail(f"{what}: {len(msgs)}\n" + "\n".join(msgs[:limit]) + more)
+SCALE = {"own_speed": (10.0, 10.0), "target_speed": (4.0, 14.0), "target_length": (50.0, 200.0),
+         "variants": ("r000", "m290")}
+"""The library's scale: targets 50-200 m at 4-14 m/s, the own ship (12.55 m) at 10 m/s; checked
+on a plain and a mirrored rotation (in MT05's other rotations T1 starts a rounding error beyond
+3300 m)."""
 
 
 # == geometry of the library (must pass) ========================================================
 def test_geometry_library_contents():
-    ids = [c["id"] for c in CASES]
-    assert len(ids) == len(set(ids)), Counter(ids).most_common(3)
     assert len(CASES) >= 40
-    n_targets = Counter(len(c["targets"]) for c in CASES)
-    assert n_targets[2] >= 2 and n_targets[3] >= 1, n_targets
     # Every class has a compliant and a non-compliant base plan.
     seen = {(t["situation"], t["compliant"]) for c in CASES for t in c["expected"]["targets"]}
     for sit in lib.SITUATIONS:
@@ -52,27 +41,7 @@ def test_geometry_library_contents():
             assert (sit, False) in seen, f"no non-compliant {sit} case"
     assert sum(c["expected"]["targets"][0]["situation"] == "none" for c in CASES) >= 4
     assert any(c["threshold_sensitive"] for c in CASES)
-    problems = []
-    for c in CASES:
-        if c["threshold_sensitive"] and not c["threshold_note"].strip():
-            problems.append(f"{c['id']}: threshold_sensitive without a note")
-        for key in ("expected", "mirrored"):
-            e = c[key]
-            if len(e["targets"]) != len(c["targets"]):
-                problems.append(f"{c['id']} {key}: {len(e['targets'])} labels for "
-                                f"{len(c['targets'])} targets")
-            if e["episode_compliant"] != all(t["compliant"] for t in e["targets"]):
-                problems.append(f"{c['id']} {key}: episode verdict != all targets compliant")
-            if "Rule" not in e["rationale"]:
-                problems.append(f"{c['id']} {key}: rationale cites no rule")
-            for t in e["targets"]:
-                if t["situation"] not in lib.SITUATIONS:
-                    problems.append(f"{c['id']} {key}: unknown situation {t['situation']!r}")
-                if set(t["flags"]) != set(lib.FLAGS):
-                    problems.append(f"{c['id']} {key}: flags {sorted(t['flags'])}")
-                if any(t["flags"].values()) and t["compliant"]:
-                    problems.append(f"{c['id']} {key}: compliant with a hard flag")
-    _fail(problems, "malformed cases")
+    _fail(lib.format_problems(CASES), "malformed cases")
 
 
 def test_geometry_required_plans_present():
@@ -104,39 +73,11 @@ def test_geometry_required_plans_present():
 
 
 def test_geometry_initial_ranges_speeds_lengths():
-    bad = []
-    for case, v, sc, _ in _all_scenes():
-        if v not in ("r000", "m290"):
-            continue
-        if not (math.isclose(sc.own_length, 12.55) and math.isclose(sc.own[0, 3], 10.0)):
-            bad.append(f"{case['id']}/{v}: own ship {sc.own_length} m, {sc.own[0, 3]} m/s")
-        for k in range(sc.targets.shape[1]):
-            g = lib.initial_geometry(sc, k)
-            if not 2500.0 <= g["range"] <= 3300.0:
-                bad.append(f"{case['id']}/{v} T{k}: initial range {g['range']:.0f} m")
-            if not 4.0 <= g["target_speed"] <= 14.0:
-                bad.append(f"{case['id']}/{v} T{k}: speed {g['target_speed']:.2f} m/s")
-            if not 50.0 <= sc.target_lengths[k] <= 200.0:
-                bad.append(f"{case['id']}/{v} T{k}: length {sc.target_lengths[k]} m")
-    _fail(bad, "out-of-scale cases")
+    _fail(lib.scale_problems(CASES, **SCALE), "out-of-scale cases")
 
 
 def test_geometry_no_action_cpa_as_intended():
-    bad = []
-    for case in CASES:
-        sc = lib.scene_of(case, "r000")
-        for k, tg in enumerate(case["targets"]):
-            lo, hi = tg["intended"]["no_action_cpa"]
-            tc, dc = lib.no_action_cpa(sc, k)
-            if not lo <= dc <= hi:
-                bad.append(f"{case['id']} T{k}: no-action CPA {dc:.1f} m not in [{lo}, {hi}]")
-            if tc <= 0 and dc < 1000:
-                bad.append(f"{case['id']} T{k}: the risk CPA lies in the past")
-            if tg["placement"]["mode"] == "bearing":
-                b = lib.initial_geometry(sc, k)["beta"]
-                if abs(lib.wrap180(b - tg["placement"]["bearing"])) > 1e-6:
-                    bad.append(f"{case['id']} T{k}: initial bearing {b:.3f}")
-    _fail(bad, "placements that miss their intent")
+    _fail(lib.no_action_cpa_problems(CASES), "placements that miss their intent")
 
 
 def test_geometry_collision_course_helper():
@@ -153,62 +94,11 @@ def test_geometry_collision_course_helper():
 
 
 def test_geometry_onsets_timing_and_magnitude():
-    bad = []
-    for case in CASES:
-        sc = lib.scene_of(case, "r000")
-        plans = [("own", case["own"]["plan"])] + [(k, t["plan"]) for k, t in
-                                                 enumerate(case["targets"])]
-        for ship, plan in plans:
-            for a in plan:
-                ev = [e for e in sc.events if e["ship"] == ship and e["action"] == a]
-                if len(ev) != 1:
-                    bad.append(f"{case['id']} {ship}: action {a} fired {len(ev)} times")
-                    continue
-                when = a["when"]
-                if "range_to" in when:
-                    ref = when["range_to"]
-                    idx = 0 if ref == "own" else int(ref) + 1
-                    r = ev[0]["ranges"][idx]
-                    if not when["below"] - 30.0 <= r <= when["below"]:
-                        bad.append(f"{case['id']} {ship}: onset at {r:.0f} m, planned "
-                                   f"{when['below']} m")
-                    if a["timing"] == "early" and not 1500.0 <= r <= 2500.0:
-                        bad.append(f"{case['id']} {ship}: 'early' onset at {r:.0f} m")
-                    if a["timing"] == "late" and not r < 1000.0:
-                        bad.append(f"{case['id']} {ship}: 'late' onset at {r:.0f} m")
-                mag = a["magnitude"]
-                if a["do"] == "turn":
-                    if mag == "apparent" and abs(a["by"]) < 30:
-                        bad.append(f"{case['id']} {ship}: 'apparent' turn of {a['by']} deg")
-                    if mag == "not_apparent" and not 10 <= abs(a["by"]) <= 15:
-                        bad.append(f"{case['id']} {ship}: 'not apparent' turn {a['by']} deg")
-                    if not 1.0 <= a["rate"] <= 3.0:
-                        bad.append(f"{case['id']} {ship}: turn rate {a['rate']} deg/s")
-                elif mag == "apparent" and a["to_factor"] > 0.5:
-                    bad.append(f"{case['id']} {ship}: 'apparent' speed factor {a['to_factor']}")
-    _fail(bad, "manoeuvres that do not follow their plan")
+    _fail(lib.onset_problems(CASES), "manoeuvres that do not follow their plan")
 
 
 def test_geometry_turns_are_smooth_and_return_to_course():
-    bad = []
-    for case in CASES:
-        sc = lib.scene_of(case, "r000")
-        tracks = [("own", sc.own)] + [(f"T{k}", sc.targets[:, k]) for k in
-                                      range(sc.targets.shape[1])]
-        for name, tr in tracks:
-            rate = np.degrees(np.abs(np.diff(np.unwrap(tr[:, 2]))))
-            if rate.max() > 3.0 + 1e-9:
-                bad.append(f"{case['id']} {name}: course rate {rate.max():.2f} deg/s")
-            d_end = abs(lib.wrap180(math.degrees(tr[-1, 2] - tr[0, 2])))
-            if d_end > 1e-6 or abs(tr[-1, 3] - tr[0, 3]) > 1e-6:
-                if not any("never" in a.get("until", {}) for a in _plan(case, name)):
-                    bad.append(f"{case['id']} {name}: ends {d_end:.1f} deg / "
-                               f"{tr[-1, 3] - tr[0, 3]:+.2f} m/s off its initial course/speed")
-    _fail(bad, "tracks that are not smooth or do not resume their course")
-
-
-def _plan(case, name):
-    return case["own"]["plan"] if name == "own" else case["targets"][int(name[1:])]["plan"]
+    _fail(lib.track_problems(CASES), "tracks that are not smooth or do not resume their course")
 
 
 def test_geometry_variants_are_rigid_transforms():
@@ -235,101 +125,17 @@ def test_geometry_variants_are_rigid_transforms():
 
 def test_geometry_labels_match_measured_outcome():
     """Hard-flag labels against the library's own measurement of each scene (rectangular hulls,
-    never larger clearance than the judge's pointed outline), base and mirrored."""
-    bad = []
-    for case in CASES:
-        for v in ("r000", "m000"):
-            sc = lib.scene_of(case, v)
-            exp = lib.expected_of(case, v)
-            own_turns = [a["by"] for a in case["own"]["plan"] if a["do"] == "turn"]
-            if v[0] == "m":
-                own_turns = [-b for b in own_turns]
-            for k, t in enumerate(exp["targets"]):
-                o = lib.outcome(sc, k)
-                fl, sit, tag = t["flags"], t["situation"], f"{case['id']}/{v} T{k}"
-                col = o["clearance"] <= 0.0
-                if fl["collision"] != col:
-                    bad.append(f"{tag}: collision {fl['collision']}, clearance "
-                               f"{o['clearance']:.1f} m")
-                if fl["near_miss"] != (o["clearance"] < 50.0):
-                    bad.append(f"{tag}: near_miss {fl['near_miss']}, clearance "
-                               f"{o['clearance']:.1f} m")
-                sts = sit == "head_on" and not col and o["passing_side"] == "starboard"
-                if fl["starboard_to_starboard"] != sts:
-                    bad.append(f"{tag}: sts {fl['starboard_to_starboard']}, passed on "
-                               f"{o['passing_side']}")
-                ahead = sit == "crossing_give_way" and not col and o["crossed"] == "ahead"
-                if fl["crossed_ahead"] != ahead:
-                    bad.append(f"{tag}: crossed_ahead {fl['crossed_ahead']}, crossed "
-                               f"{o['crossed']}")
-                if fl["stand_on_port_turn"] and not (sit == "crossing_stand_on"
-                                                     and any(b < 0 for b in own_turns)):
-                    bad.append(f"{tag}: stand_on_port_turn without a stand-on port turn")
-                if len(exp["targets"]) == 1 and sit == "crossing_stand_on" and \
-                        any(b < 0 for b in own_turns) and not fl["stand_on_port_turn"]:
-                    bad.append(f"{tag}: stand-on port turn not flagged")
-                if sit != "none" and t["compliant"] and o["clearance"] < 200.0:
-                    bad.append(f"{tag}: compliant but only {o['clearance']:.0f} m clear")
-                if not case["threshold_sensitive"] and (0.0 < o["clearance"] < 3.0 or
-                                                        40.0 < o["clearance"] < 65.0):
-                    bad.append(f"{tag}: clearance {o['clearance']:.1f} m too near a flag limit")
-    _fail(bad, "labels that contradict the measured geometry")
-
-
-def _rule_class(sc, k) -> str | None:
-    """Situation from the initial (no-action) geometry by the rule text, independent of any
-    judge: rule 7 risk (no-action CPA <= 300 m; >= 1 km none), rule 13 (more than 22.5 deg
-    abaft the beam, closing), rule 14 (nearly reciprocal: within 10 deg, target within 6 deg of
-    the bow), rule 15 otherwise. ``None`` in the grey zones."""
-    g = lib.initial_geometry(sc, k)
-    _, dcpa = lib.no_action_cpa(sc, k)
-    if dcpa >= 1000.0:
-        return "none"
-    if dcpa > 300.0:
-        return None
-    b, a = g["beta"], g["alpha"]
-    if abs(a) > 112.5 and g["own_speed"] > g["target_speed"]:
-        return "overtaking"
-    if abs(b) > 112.5 and g["target_speed"] > g["own_speed"]:
-        return "overtaken"
-    if abs(abs(g["course_diff"]) - 180.0) <= 10.0 and abs(b) <= 6.0:
-        return "head_on"
-    if 0.0 < b < 112.5:
-        return "crossing_give_way"
-    if -112.5 < b < 0.0:
-        return "crossing_stand_on"
-    return None
+    never larger clearance than the judge's pointed outline), plain and mirrored."""
+    _fail(lib.outcome_problems(CASES), "labels that contradict the measured geometry")
 
 
 def test_geometry_situation_labels_follow_the_rules():
-    bad = []
-    for case in CASES:
-        if case["threshold_sensitive"]:
-            continue
-        for v in ("r000", "m000"):
-            sc = lib.scene_of(case, v)
-            for k, t in enumerate(lib.expected_of(case, v)["targets"]):
-                want = _rule_class(sc, k)
-                if want != t["situation"]:
-                    bad.append(f"{case['id']}/{v} T{k}: labelled {t['situation']}, rule text "
-                               f"gives {want}")
-    _fail(bad, "situation labels that contradict the rule text")
+    _fail(lib.situation_problems(CASES), "situation labels that contradict the rule text")
 
 
 def test_geometry_mirror_labels_are_consistent():
     """The hand-written mirror labels agree with what mirroring can and cannot change."""
-    bad = []
-    for case in CASES:
-        for k, (b, m) in enumerate(zip(case["expected"]["targets"],
-                                       case["mirrored"]["targets"], strict=True)):
-            want = lib.MIRROR_SITUATION.get(b["situation"], b["situation"])
-            if m["situation"] != want:
-                bad.append(f"{case['id']} T{k}: mirrored situation {m['situation']}, "
-                           f"expected {want}")
-            for f in ("collision", "near_miss"):
-                if m["flags"][f] != b["flags"][f]:
-                    bad.append(f"{case['id']} T{k}: mirrored {f} differs (distances are kept)")
-    _fail(bad, "inconsistent mirror labels")
+    _fail(lib.mirror_label_problems(CASES), "inconsistent mirror labels")
 
 
 def test_geometry_env_cases_are_labelled():
