@@ -21,8 +21,7 @@ import gymnasium as gym
 import numpy as np
 
 import colav  # noqa: F401
-from colav.evaluation.evaluate import PathLOSPolicy
-from colav.policies import LOSPolicy
+from colav.policies import LOSPolicy, PathLOSPolicy
 
 
 def run(env_id: str, steps: int, policy: str = "los-path", traffic: bool = True,

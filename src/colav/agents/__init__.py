@@ -4,68 +4,24 @@
 ``act(obs)`` gives the deterministic PPO action (the Gaussian mean, clipped to [-1, 1]) for the
 34-feature colav observation. Each agent lives in ``colav/agents/files/<name>/`` as
 ``policy.npz`` (layer weights) and ``agent.json`` (training command, config, package version,
-evaluation results).
+evaluation results). :class:`NumpyPolicy` itself lives in :mod:`colav.policies.mlp` (re-exported
+here); :func:`colav.policies.resolve` knows the shipped agents by name.
 """
 
 from __future__ import annotations
 
-import json
 from importlib import resources
 from pathlib import Path
 
-import numpy as np
+from colav.policies.mlp import NumpyPolicy
 
 AGENT_DIR = Path(str(resources.files("colav.agents"))) / "files"
 
-
-class NumpyPolicy:
-    """A tanh MLP policy head evaluated with numpy: ``a = clip(W_L h_{L-1} + b_L, -1, 1)``,
-    ``h_k = tanh(W_k h_{k-1} + b_k)``, ``h_0 = obs``."""
-
-    def __init__(self, weights: list[np.ndarray], biases: list[np.ndarray], meta: dict | None = None,
-                 low: float = -1.0, high: float = 1.0):
-        if len(weights) != len(biases) or not weights:
-            raise ValueError("weights and biases must be non-empty lists of equal length")
-        self.weights = [np.asarray(w, np.float64) for w in weights]
-        self.biases = [np.asarray(b, np.float64) for b in biases]
-        self.meta = meta or {}
-        self.low, self.high = low, high
-        self.obs_dim = self.weights[0].shape[1]
-
-    def act(self, obs) -> np.ndarray:
-        x = np.asarray(obs, np.float64)
-        if x.shape[-1] != self.obs_dim:
-            raise ValueError(f"observation must have {self.obs_dim} features, got {x.shape}")
-        for w, b in zip(self.weights[:-1], self.biases[:-1]):
-            x = np.tanh(x @ w.T + b)
-        a = x @ self.weights[-1].T + self.biases[-1]
-        return np.clip(a, self.low, self.high).astype(np.float32)
-
-    __call__ = act
-
-    def save(self, directory) -> Path:
-        d = Path(directory)
-        d.mkdir(parents=True, exist_ok=True)
-        arrays = {f"w{k}": w for k, w in enumerate(self.weights)}
-        arrays.update({f"b{k}": b for k, b in enumerate(self.biases)})
-        np.savez_compressed(d / "policy.npz", **arrays)
-        (d / "agent.json").write_text(json.dumps(self.meta, indent=2, default=str))
-        return d
-
-    @classmethod
-    def load(cls, directory) -> NumpyPolicy:
-        d = Path(directory)
-        if not (d / "policy.npz").exists():
-            raise FileNotFoundError(f"no policy.npz in {d}")
-        with np.load(d / "policy.npz") as data:
-            n = len([k for k in data.files if k.startswith("w")])
-            weights = [data[f"w{k}"] for k in range(n)]
-            biases = [data[f"b{k}"] for k in range(n)]
-        meta = json.loads((d / "agent.json").read_text()) if (d / "agent.json").exists() else {}
-        return cls(weights, biases, meta)
+__all__ = ["AGENT_DIR", "NumpyPolicy", "available_agents", "load_agent"]
 
 
 def available_agents() -> list[str]:
+    """Names of the shipped agents (directories of :data:`AGENT_DIR` with a ``policy.npz``)."""
     return sorted(p.name for p in AGENT_DIR.glob("*") if (p / "policy.npz").exists())
 
 

@@ -19,9 +19,11 @@ With ``out_dir`` it writes ``colreg_table.md``, ``colreg_table.csv`` (one row pe
 ``figures=False``, one trajectory figure per scenario (first episode, like thesis Fig. 4.2.5)
 plus ``fig_encounters.png`` with all scenarios.
 
-Policies: a scripted name (:data:`colav.colregs.scripted.SCRIPTED_POLICIES`), a path to a
-Stable-Baselines3 PPO ``.zip`` (loaded lazily, acting deterministically; needs the ``train``
-extra), or any object with ``act(obs)`` (and optionally ``reset(env)``).
+``policy`` is anything :func:`colav.policies.resolve` takes (a policy name -- the scripted
+manoeuvres, ``los``, ``los-path``, the shipped agents --, an agent directory, an SB3 ``.zip``,
+``module:Class`` or a policy object). Episodes run through
+:func:`~colav.evaluation.rollout.record_episode`, which resets the policy, exactly as
+``colav evaluate`` does.
 """
 
 from __future__ import annotations
@@ -35,7 +37,7 @@ import numpy as np
 
 from colav.colregs.judge import judge_episode
 from colav.colregs.presets import get_preset
-from colav.colregs.scripted import SCRIPTED_POLICIES, make_scripted
+from colav.policies import SB3Policy, resolve  # noqa: F401  (SB3Policy: old import path)
 
 SCORE_KEYS = ("colreg_score", "score_safety", "score_delay", "score_apparent", "score_starboard",
               "score_port_to_port", "score_r13", "score_r14", "score_r15", "score_r16",
@@ -44,51 +46,9 @@ RULE_KEYS = {"r13": "score_r13", "r14": "score_r14", "r15": "score_r15", "r16": 
              "r17": "score_r17"}
 
 
-class SB3Policy:
-    """A saved Stable-Baselines3 PPO agent acting deterministically (torch imported lazily)."""
-
-    def __init__(self, path):
-        try:
-            from stable_baselines3 import PPO
-        except ImportError:
-            raise ImportError("loading an SB3 agent needs the train extra: "
-                              "pip install 'colav-drl[train]'") from None
-
-        self.path = str(path)
-        self.model = PPO.load(self.path, device="cpu")
-        self.name = Path(self.path).stem
-
-    def reset(self, env=None) -> None:
-        pass
-
-    def act(self, obs):
-        action, _ = self.model.predict(np.asarray(obs, np.float32), deterministic=True)
-        return np.clip(np.asarray(action, np.float64).reshape(2), -1.0, 1.0)
-
-
 def resolve_policy(policy):
-    """``(policy object, name)`` from a scripted name, an SB3 ``.zip`` path or a policy object."""
-    if isinstance(policy, str | Path):
-        s = str(policy)
-        if s in SCRIPTED_POLICIES:
-            return make_scripted(s), s
-        if s.endswith(".zip") or Path(s).is_file():
-            if not Path(s).exists():
-                raise FileNotFoundError(f"agent file not found: {s}")
-            p = SB3Policy(s)
-            return p, p.name
-        from colav.agents import available_agents, load_agent
-
-        if s in available_agents() or (Path(s) / "policy.npz").exists():
-            agent = load_agent(s)
-            return agent, f"agent:{Path(s).name}"
-        raise ValueError(f"unknown policy {s!r}: give a scripted name "
-                         f"({', '.join(sorted(SCRIPTED_POLICIES))}), a shipped agent "
-                         f"({', '.join(available_agents()) or 'none yet'}) or a path to an "
-                         f"SB3 .zip")
-    if not (hasattr(policy, "act") or callable(policy)):
-        raise TypeError("policy must have act(obs) or be callable")
-    return policy, getattr(policy, "name", type(policy).__name__)
+    """Old name of :func:`colav.policies.resolve`: ``(policy object, name)``."""
+    return resolve(policy)
 
 
 def resolve_scenarios(scenarios) -> list[str]:
@@ -139,7 +99,7 @@ def run_colreg_tests(policy, scenarios="all", episodes: int = 100, seed: int = 0
     from colav.evaluation.rollout import record_episode
 
     pr = get_preset(preset)
-    pol, pol_name = resolve_policy(policy)
+    pol, pol_name = resolve(policy)
     names = resolve_scenarios(scenarios)
     if episodes < 1:
         raise ValueError("episodes must be >= 1")
@@ -148,8 +108,6 @@ def run_colreg_tests(policy, scenarios="all", episodes: int = 100, seed: int = 0
         opts = {"encounter": name, **(scenario_options or {})}
         env = gym.make(ENV_IDS[name], scenario_options=opts)
         for ep in range(episodes):
-            if hasattr(pol, "reset"):
-                pol.reset(env)
             rec = record_episode(env, pol, seed=seed + ep, max_steps=max_steps,
                                  policy_name=pol_name)
             v = judge_episode(rec, pr)[0]

@@ -14,69 +14,27 @@
 Every table and figure of a synthetic-traffic scenario carries the caveat
 (:data:`colav.envs.coastal.SYNTHETIC_NOTE`).
 
-Policies: a scripted name (``los``: the observation-based :class:`~colav.policies.LOSPolicy`
-with the env's 3 km look-ahead; ``los-path``: :class:`PathLOSPolicy`, a classic LOS path
-follower with a short look-ahead that reads the reference path — the feasibility check) or the
-path of a Stable-Baselines3 ``.zip`` (PPO, needs the ``train`` extra).
+``policy`` is anything :func:`colav.policies.resolve` takes: a policy name (the scripted
+manoeuvres, ``los``, ``los-path``, the shipped agents), an agent directory, an SB3 ``.zip``,
+``module:Class`` or a policy object. The same policy, env and seeds give the same episodes as
+``colav colreg-test`` (both run :func:`~colav.evaluation.rollout.record_episode`).
 """
 
 from __future__ import annotations
 
 import csv
 import json
-import math
 from pathlib import Path
 
 import numpy as np
 
-SCRIPTED = ("los", "los-path")
+from colav.policies import PathLOSPolicy, resolve  # noqa: F401  (PathLOSPolicy: old path)
 
 
-class PathLOSPolicy:
-    """Line-of-sight path follower with look-ahead ``lookahead`` [m] on the env's path.
-
-    ``psi_d = atan2(p(s + lookahead) - p_own)``; yaw command ``clip(gain * (psi_d - psi) -
-    damping * r, -1, 1)``, full thrust. It reads the reference path from the env (privileged:
-    a guidance baseline, not an agent) and is used to check that a scenario's path is feasible.
-    """
-
-    def __init__(self, env=None, lookahead: float = 150.0, gain: float = 3.0,
-                 damping: float = 4.0, thrust: float = 1.0):
-        self.env, self.lookahead, self.gain = env, float(lookahead), float(gain)
-        self.damping, self.thrust = float(damping), float(thrust)
-
-    def bind(self, env) -> PathLOSPolicy:
-        self.env = env
-        return self
-
-    def act(self, obs) -> np.ndarray:
-        base = self.env.unwrapped
-        w, nav = base.world, base.nav
-        xl, yl = w.path.position(nav.s + self.lookahead)
-        o = w.own
-        err = (math.atan2(yl - o.y, xl - o.x) - o.psi + math.pi) % (2 * math.pi) - math.pi
-        yaw = min(max(self.gain * err - self.damping * o.r, -1.0), 1.0)
-        return np.array([self.thrust, yaw], np.float32)
-
-    __call__ = act
-
-
-def make_policy(spec, env):
-    """``(policy, name)``: the LOS baselines ``"los"`` / ``"los-path"`` (which need the env),
-    else anything :func:`colav.evaluation.colreg_harness.resolve_policy` takes (a scripted
-    name, a shipped agent, an SB3 ``.zip`` path or an object with ``act(obs)``)."""
-    if spec == "los":
-        from colav.policies import LOSPolicy
-
-        return LOSPolicy(), "los"
-    if spec == "los-path":
-        return PathLOSPolicy(env), "los-path"
-    from colav.evaluation.colreg_harness import resolve_policy
-
-    try:
-        return resolve_policy(spec)
-    except ValueError as exc:
-        raise ValueError(f"{exc}, or a LOS baseline ({', '.join(SCRIPTED)})") from None
+def make_policy(spec, env=None):
+    """Old name of :func:`colav.policies.resolve` (``env`` is unused: the rollout loop hands the
+    env to the policy's ``reset``)."""
+    return resolve(spec)
 
 
 def _judge():
@@ -137,7 +95,7 @@ def evaluate(policy: str, scenario: str = "froan", episodes: int = 5, out_dir=No
                          f"a registered env id")
     opts = {} if scenario == "goteborg_replay" or scenario not in ENV_OF else {"traffic": traffic}
     env = gym.make(env_id, scenario_options=opts) if opts else gym.make(env_id)
-    pol, pol_name = make_policy(policy, env)
+    pol, pol_name = resolve(policy)
     base = env.unwrapped
     note = getattr(base.scenario, "traffic_note", "")
     out = Path(out_dir) if out_dir is not None else None

@@ -1,7 +1,7 @@
 """Which manoeuvre does a reward design prefer? Returns of scripted manoeuvres per encounter.
 
 A trained agent can only be as COLREG-compliant as its reward makes compliance pay. This tool
-runs the scripted manoeuvres of :mod:`colav.colregs.scripted` (hold course, early starboard or
+runs the scripted manoeuvres of :mod:`colav.policies.scripted` (hold course, early starboard or
 port turn, crossing ahead, slowing down, ...) through the COLREG encounters on the real
 dynamics, and reports for each reward design the mean undiscounted episode return next to the
 judge's thesis criterion and collision rate. If the compliant manoeuvre earns the highest
@@ -11,7 +11,7 @@ non-compliant manoeuvre earns more, the reward itself teaches it.
 ``colav reward-landscape`` prints the table (and writes ``landscape.md`` / ``landscape.csv``
 with ``--out``). Episodes use seeds ``seed, seed + 1, ...`` with the suite's +-5 deg
 variation. A policy may also be a shipped agent or an SB3 ``.zip`` (anything
-:func:`colav.evaluation.colreg_harness.resolve_policy` takes), to put a trained agent's return
+:func:`colav.policies.resolve` takes), to put a trained agent's return
 next to the scripted ones; ``reward_options`` (the env's ``reward_options``, e.g.
 ``{"qualitative": {"gamma_x_stbd": 0.005}}``) tries other reward constants.
 """
@@ -40,8 +40,8 @@ def manoeuvre_returns(rewards=("qualitative", "risk"), scenarios=DEFAULT_SCENARI
     import colav  # noqa: F401  (registers the env ids)
     from colav.colregs.judge import judge_episode
     from colav.envs.encounters import ENV_IDS
-    from colav.evaluation.colreg_harness import resolve_policy
     from colav.evaluation.rollout import record_episode
+    from colav.policies import resolve
 
     if episodes < 1:
         raise ValueError("episodes must be >= 1")
@@ -52,11 +52,9 @@ def manoeuvre_returns(rewards=("qualitative", "risk"), scenarios=DEFAULT_SCENARI
                 raise ValueError(f"unknown scenario {sc!r}; valid: {', '.join(ENV_IDS)}")
             env = gym.make(ENV_IDS[sc], reward=reward, reward_options=reward_options)
             for spec in policies:
-                pol, name = resolve_policy(spec)
+                pol, name = resolve(spec)
                 ret, passed, coll = [], [], []
                 for ep in range(episodes):
-                    if hasattr(pol, "reset"):
-                        pol.reset(env)
                     rec = record_episode(env, pol, seed=seed + ep, policy_name=name)
                     ret.append(float(np.sum(rec.rewards)))
                     passed.append(judge_episode(rec)[0].thesis_pass)

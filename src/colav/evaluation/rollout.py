@@ -1,33 +1,35 @@
-"""Run a policy in an env and record the episode as an :class:`EpisodeRecord`."""
+"""The rollout loop: run a policy in an env and record the episode as an :class:`EpisodeRecord`.
+
+:func:`record_episode` is the one place that runs a policy's episode lifecycle
+(:mod:`colav.policies.base`): ``env.reset(seed)``, then ``policy.reset(env)``, then ``act`` /
+``step`` until the episode ends. Every evaluation (``colav evaluate``, ``colav colreg-test``,
+``colav reward-landscape``, ``colav rollout``, the demo and the acceptance runs) goes through
+it, so a policy sees the same episode start whichever tool runs it; callers never reset a
+policy themselves.
+"""
 
 from __future__ import annotations
-
-from collections.abc import Callable
 
 import numpy as np
 
 import colav
 from colav.evaluation.records import EpisodeRecord
-
-
-def _policy_fn(policy) -> Callable:
-    if hasattr(policy, "act"):
-        return policy.act
-    if callable(policy):
-        return policy
-    raise TypeError("policy must be callable or have an act(obs) method")
+from colav.policies.base import act_function, reset_policy
 
 
 def record_episode(env, policy, seed: int, max_steps: int | None = None,
                    policy_name: str | None = None) -> EpisodeRecord:
-    """Run one episode of ``policy`` (``act(obs) -> action``) in ``env`` from ``reset(seed)``.
+    """Run one episode of ``policy`` in ``env`` from ``env.reset(seed=seed)``.
 
-    ``env`` is a Gymnasium env wrapping a :class:`colav.envs.colav_env.ColavEnv`. The episode
-    ends when the env terminates or truncates, or after ``max_steps``.
+    ``env`` is a Gymnasium env wrapping a :class:`colav.envs.colav_env.ColavEnv`; ``policy`` is a
+    :class:`colav.policies.Policy` (its ``reset(env)`` is called here, once, after the env's
+    reset and before the first action), an object with only ``act(obs)``, or a plain callable.
+    The episode ends when the env terminates or truncates, or after ``max_steps``.
     """
-    act = _policy_fn(policy)
+    act = act_function(policy)
     base = env.unwrapped
     obs, info = env.reset(seed=seed)
+    reset_policy(policy, env)
     world = base.world
     n = len(world.ships)
     own, t, cte, prog = [tuple(world.own)], [world.time], [info["cross_track_error"]], \
