@@ -27,7 +27,7 @@ def _run(args) -> int:
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
     from colav.colregs.presets import PRESETS
-    from colav.colregs.scripted import SCRIPTED_POLICIES
+    from colav.policies.registry import policy_argument, policy_help
 
     p = sub.add_parser(
         "colreg-test",
@@ -36,9 +36,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                     "encounters with seeded +-5 deg variation, judges every episode objectively "
                     "(docs/colregs.md) and writes a table like thesis Table 4.2.1 (Markdown + "
                     "CSV), a per-episode verdict CSV and trajectory figures.")
-    p.add_argument("--policy", default="hold_course",
-                   help=f"scripted policy ({', '.join(SCRIPTED_POLICIES)}) or path to a "
-                        "Stable-Baselines3 PPO .zip (needs the 'train' extra)")
+    p.add_argument("--policy", default="hold_course", type=policy_argument,
+                   help=f"{policy_help()} (default hold_course)")
     p.add_argument("--scenarios", default="all",
                    help="'all' or a comma list of head_on, crossing_starboard, crossing_port, "
                         "overtaking, overtaken")

@@ -18,16 +18,17 @@ def _run(args) -> int:
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
+    from colav.policies.registry import policy_argument, policy_help
+
     p = sub.add_parser(
-        "evaluate", help="run a policy (scripted or SB3 .zip) through a scenario and write "
-                         "per-episode outcomes and overview map figures",
+        "evaluate", help="run a policy (scripted, shipped agent or SB3 .zip) through a scenario "
+                         "and write per-episode outcomes and overview map figures",
         description="Evaluate a policy: per-episode success, collision, grounding, progress and "
                     "CTE (episodes.csv, summary.json), episode records and overview figures "
                     "(thesis Fig. 4.2.7 style). The Trondheim, Ørland-Agdenes and Froan "
                     "scenarios use SYNTHETIC traffic; the tables and figures say so.")
-    p.add_argument("--policy", default="los",
-                   help="'los' (observation LOS baseline), 'los-path' (short look-ahead LOS path "
-                        "follower) or the path of an SB3 PPO .zip")
+    p.add_argument("--policy", default="los", type=policy_argument,
+                   help=f"{policy_help()} (default los)")
     p.add_argument("--scenario", default="froan",
                    help="froan, orland_agdenes, trondheim, goteborg_replay or a registered env id")
     p.add_argument("--episodes", type=int, default=5, help="number of episodes (default 5)")

@@ -12,7 +12,7 @@ def _run(args) -> int:
 
     rows = manoeuvre_returns(rewards=args.rewards.split(","),
                              scenarios=args.scenarios.split(","),
-                             policies=args.policies.split(","), episodes=args.episodes,
+                             policies=args.policies, episodes=args.episodes,
                              seed=args.seed,
                              reward_options=json.loads(args.reward_options)
                              if args.reward_options else None)
@@ -25,6 +25,7 @@ def _run(args) -> int:
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
     from colav.evaluation.landscape import DEFAULT_POLICIES, DEFAULT_SCENARIOS
+    from colav.policies.registry import policy_help, policy_list_argument
 
     p = sub.add_parser(
         "reward-landscape",
@@ -37,9 +38,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--rewards", default="qualitative,risk", help="comma list of reward designs")
     p.add_argument("--scenarios", default=",".join(DEFAULT_SCENARIOS),
                    help="comma list of encounters")
-    p.add_argument("--policies", default=",".join(DEFAULT_POLICIES),
-                   help="comma list of scripted manoeuvres (colav.colregs.scripted), shipped "
-                        "agents or SB3 .zip paths")
+    p.add_argument("--policies", default=",".join(DEFAULT_POLICIES), type=policy_list_argument,
+                   help=f"comma list of policies, each {policy_help()}")
     p.add_argument("--reward-options", default=None,
                    help='JSON reward constants, e.g. \'{"qualitative": {"gamma_x_stbd": 0.005}}\'')
     p.add_argument("--episodes", type=int, default=5, help="episodes per manoeuvre")

@@ -130,7 +130,9 @@ def to_markdown(res: dict) -> str:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("policy", help="shipped agent name, agent directory or SB3 .zip")
+    from colav.policies.registry import policy_argument, policy_help
+
+    ap.add_argument("policy", type=policy_argument, help=policy_help())
     ap.add_argument("--out", required=True)
     ap.add_argument("--quick", action="store_true", help="10/5/2 episodes (smoke test)")
     ap.add_argument("--no-baselines", action="store_true")
