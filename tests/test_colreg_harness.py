@@ -12,11 +12,11 @@ import pytest
 import colav  # noqa: F401
 from colav.cli import main
 from colav.colregs.judge import judge_episode
-from colav.colregs.scripted import make_scripted
 from colav.envs.colreg_wrapper import ColregInfoWrapper
 from colav.envs.encounters import ENV_IDS
 from colav.evaluation import record_episode
-from colav.evaluation.colreg_harness import resolve_policy, run_colreg_tests
+from colav.evaluation.colreg_harness import run_colreg_tests
+from colav.policies import make_scripted
 
 
 def test_harness_table_files_and_rates(tmp_path):
@@ -51,11 +51,8 @@ def test_harness_seeded_and_reproducible():
     assert a.episodes[0]["bearing"] != a.episodes[1]["bearing"]
 
 
-def test_policy_resolution_errors(tmp_path):
-    with pytest.raises(ValueError, match="unknown policy"):
-        resolve_policy("no_such_policy")
-    with pytest.raises(FileNotFoundError):
-        resolve_policy(str(tmp_path / "missing.zip"))
+def test_unknown_scenarios():
+    # unknown policies: tests/test_policies.py
     with pytest.raises(ValueError, match="unknown scenarios"):
         run_colreg_tests("hold_course", scenarios="head_on,nope", episodes=1)
 
@@ -87,7 +84,6 @@ def test_online_wrapper_matches_offline_judge():
     online = info["colreg"]["verdicts"][0]
     assert info["colreg"]["compliance"] == 1.0
     plain = gym.make(ENV_IDS[name])
-    pol.reset(plain)
     offline = judge_episode(record_episode(plain, pol, seed=3))[0]
     assert math.isclose(online["colreg_score"], offline.colreg_score, abs_tol=1e-9)
     assert math.isclose(online["clearance"], offline.clearance, abs_tol=1e-9)

@@ -10,16 +10,15 @@ import pytest
 import colav  # noqa: F401
 from colav.colregs import encounters as enc
 from colav.colregs.judge import judge_episode
-from colav.colregs.scripted import make_scripted
 from colav.colregs.transforms import mirror_record, rotate_record
 from colav.envs.encounters import ENV_IDS
 from colav.evaluation import record_episode
+from colav.policies import make_scripted
 
 
 def run(scenario, policy, seed=0, **opts):
     env = gym.make(ENV_IDS[scenario], scenario_options={"encounter": scenario, **opts})
     pol = make_scripted(policy)
-    pol.reset(env)
     rec = record_episode(env, pol, seed=seed, policy_name=policy)
     return rec, judge_episode(rec)[0]
 

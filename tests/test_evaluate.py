@@ -6,8 +6,9 @@ import json
 import pytest
 
 from colav.cli import main
-from colav.evaluation.evaluate import evaluate, make_policy
+from colav.evaluation.evaluate import evaluate
 from colav.evaluation.records import EpisodeRecord
+from colav.policies import LOSPolicy
 
 
 def test_evaluate_writes_table_records_and_figure(tmp_path):
@@ -44,18 +45,13 @@ def test_cli_evaluate(tmp_path, capsys):
     assert (tmp_path / "episodes.csv").exists()
 
 
-def test_unknown_policy_and_scenario():
-    with pytest.raises(ValueError, match="unknown policy"):
-        make_policy("nonsense", None)
-    with pytest.raises(FileNotFoundError):
-        make_policy("/tmp/does-not-exist.zip", None)
+def test_unknown_scenario():
+    # unknown policies: tests/test_policies.py
     with pytest.raises(ValueError, match="unknown scenario"):
         evaluate("los", "atlantis", episodes=1)
 
 
 def test_policy_object_gives_the_same_episodes_as_its_name():
-    from colav.policies import LOSPolicy
-
     a = evaluate("los", "colav/MovingObstacles-v0", episodes=2, seed=5, out_dir=None,
                  figures=False, max_steps=120)
     b = evaluate(LOSPolicy(), "colav/MovingObstacles-v0", episodes=2, seed=5, out_dir=None,
@@ -63,14 +59,3 @@ def test_policy_object_gives_the_same_episodes_as_its_name():
     keys = ("success", "collision", "progress", "mean_abs_cte")
     assert [[r[k] for k in keys] for r in a["rows"]] == [[r[k] for k in keys] for r in b["rows"]]
     assert b["policy"] == "LOSPolicy"
-    with pytest.raises(TypeError):
-        make_policy(42, None)
-
-
-def test_agent_directory_path_resolves_to_the_agent():
-    from colav.agents import AGENT_DIR
-
-    pol, name = make_policy(str(AGENT_DIR / "risk"), None)
-    assert name == "agent:risk" and hasattr(pol, "weights")
-    with pytest.raises(ValueError, match="los-path"):
-        make_policy("nonsense", None)

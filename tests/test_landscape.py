@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 import colav  # noqa: F401
-from colav.colregs.scripted import make_scripted
 from colav.evaluation.landscape import manoeuvre_returns, markdown
+from colav.policies import make_scripted
 
 
 def test_rows_match_a_direct_rollout_and_rank_by_return():
