@@ -8,7 +8,8 @@ an independent test oracle. See docs/colregs.md.
 * :mod:`~colav.colregs.presets` -- named threshold presets (``colav``, ``minne2017``, ...);
 * :mod:`~colav.colregs.judge` -- :func:`judge_episode`, :class:`OnlineJudge`;
 * :mod:`~colav.colregs.tracks` -- :func:`judge_tracks` for raw kinematic tracks (AIS, suites);
-* :mod:`~colav.colregs.scripted` -- scripted reference policies for the judge's tests;
+* :mod:`~colav.colregs.scripted` -- old path of the scripted reference policies, which live in
+  :mod:`colav.policies.scripted` (they read the env; the judge does not use them);
 * :mod:`~colav.colregs.transforms` -- rotated / mirrored copies of recorded episodes.
 """
 
