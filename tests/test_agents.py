@@ -51,8 +51,6 @@ def test_numpy_policy_validates():
 def test_shipped_agents_load_and_act_without_torch(name, monkeypatch):
     import sys
 
-    import gymnasium as gym
-
     import colav
 
     monkeypatch.setitem(sys.modules, "torch", None)  # inference must not need torch
@@ -60,12 +58,27 @@ def test_shipped_agents_load_and_act_without_torch(name, monkeypatch):
     assert pol.meta["reward"] == name
     assert pol.meta["command"].startswith("colav train --reward " + name)
     assert pol.meta["training"]["steps"] >= 1_000_000
+    obs = np.random.default_rng(0).uniform(-1, 1, (8, 34)).astype(np.float32)
+    a = pol.act(obs)
+    assert a.shape == (8, 2) and np.all(np.abs(a) <= 1.0)
+    assert np.array_equal(pol.act(obs[3]), a[3])
+
+
+@pytest.mark.parametrize("name", ["qualitative", "risk"])
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_shipped_agents_give_way_to_starboard_head_on(name, seed):
+    """Head-on (rule 14) the shipped agents alter course to starboard and pass port to port,
+    without contact. Holding course (course change 0) or a wrong-way agent (yaw output
+    negated: about 105 deg to port, starboard-to-starboard) fails this."""
+    import gymnasium as gym
+
+    import colav
+    from colav.colregs.judge import judge_episode
+    from colav.evaluation import record_episode
+
     env = gym.make("colav/HeadOn-v0")
-    obs, _ = env.reset(seed=0)
-    for _ in range(50):
-        a = pol.act(obs)
-        assert a.shape == (2,) and np.all(np.abs(a) <= 1.0)
-        obs, r, term, trunc, info = env.step(a)
-        if term or trunc:
-            break
-    assert not info["collision"]
+    (v,) = judge_episode(record_episode(env, colav.load_agent(name), seed=seed))
+    assert v.situation == "head_on"
+    assert v.course_change > 30.0 and v.course_change_direction == "starboard"
+    assert v.passing_side == "port"
+    assert not v.violations["collision"] and v.clearance > 0
