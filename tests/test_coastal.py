@@ -166,7 +166,12 @@ def test_froan_throughput_smoke():
 
     env = gym.make("colav/Froan-v0")
     pol = PathLOSPolicy(env)
-    obs, _ = env.reset(seed=0)
-    for _ in range(200):
-        obs, *_ = env.step(pol.act(obs))
-    assert env.unwrapped.world.time == 200.0
+    obs, info = env.reset(seed=0)
+    p0 = info["progress"]
+    for k in range(200):
+        obs, _, term, trunc, info = env.step(pol.act(obs))
+        # 200 s of path following among the islands: no grounding, no goal, no time limit.
+        assert not (term or trunc or info["collision"]), k
+        assert info["time"] == k + 1.0 and abs(info["cross_track_error"]) < 50.0
+    # From rest to 10 m/s: about 1.9 km along the 10 km lane.
+    assert 1700.0 < (info["progress"] - p0) * env.unwrapped.world.path.length < 2000.0
