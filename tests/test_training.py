@@ -187,6 +187,7 @@ def test_resume_after_sigkill(tiny, tmp_path):
     assert len(list((run / "monitor").glob("rank0.s*.monitor.csv"))) == 2
 
 
+@pytest.mark.slow  # ~90 s of PPO; the path reward itself is tested fast in test_mutations.py
 def test_learns_path_following(tmp_path):
     """Easy configuration (no obstacles): the agent measurably improves within ~60k steps."""
     easy = {"traffic": {"n_static": 0, "n_moving": 0, "path_length": 1500.0,
