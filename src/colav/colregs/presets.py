@@ -5,7 +5,7 @@ preset             source
 =================  ==========================================================================
 ``colav``          default. The Minne 2017 / Hagen 2023 scoring, with distances **scaled to the
                    colav own ship** (CyberShip II x10: L = 12.55 m, U = 10 m/s, turning radius
-                   ~85 m) and measured **hull to hull** (the encounter scenarios use 200 m
+                   90.3 m) and measured **hull to hull** (the encounter scenarios use 200 m
                    target ships, for which a centre distance says little); a latch range
                    independent of the 1.5 km sensor, an absolute (range-based) delay term and a
                    threshold calibrated on colav's expert-labelled case library.
