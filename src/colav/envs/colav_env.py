@@ -37,7 +37,9 @@ Rewards
     terms are in ``info["reward_terms"]``.
 
 Starting State
-    Drawn by the scenario from the env RNG (``reset(seed=...)``); the own ship starts at rest.
+    Drawn by the scenario from the env RNG (``reset(seed=...)``). The own ship starts at rest on
+    the training sea, the coastlines and the replay, and at its full-thrust speed (10 m/s) on
+    the path in the COLREG encounters.
 
 Episode End
     * terminated: collision (hull overlaps an obstacle), or goal reached (within ``goal_radius``
