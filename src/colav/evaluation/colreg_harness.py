@@ -211,7 +211,7 @@ def write_outputs(result: HarnessResult, out_dir, figures: bool = True, preset="
     write_csv(files["table_csv"], result.table)
     write_csv(files["episodes_csv"], result.episodes)
     if figures and result.records:
-        from colav.plotting.encounter_figures import write_encounter_figures
+        from colav.plotting.trajectories import write_encounter_figures
 
         files.update(write_encounter_figures(result.records, result.verdicts, out,
                                              policy=policy))

@@ -127,7 +127,7 @@ def evaluate(policy: str, scenario: str = "froan", episodes: int = 5, out_dir=No
         if out is not None:
             rec.save(out / "records" / f"episode_{ep_seed}.npz")
             if figures:
-                from colav.plotting.map_figures import overview_figure
+                from colav.plotting.trajectories import overview_figure
 
                 figs.append(str(overview_figure(rec, out / f"overview_{scenario}_{ep_seed}.png")))
     summary = {

@@ -37,7 +37,7 @@ came within the preset's latch range ``r_stage2``) or "no_overlap" (its reports 
 the own ship's in time; reported, not dropped). With ``out_dir`` it writes ``verdicts.csv``
 (one row per target: mmsi, name, track info and the verdict's flat ``as_dict()`` fields),
 ``verdicts.md`` (:func:`markdown_table`) and one figure ``fig_<own>_<target>.png`` per target
-that overlaps the own ship (:mod:`colav.plotting.track_figures`).
+that overlaps the own ship (:mod:`colav.plotting.trajectories`).
 """
 
 from __future__ import annotations
@@ -462,7 +462,7 @@ def write_outputs(result: JudgeResult, out_dir, figures: bool = True) -> dict:
     write_csv(files["csv"], result.rows())
     files["md"].write_text(markdown_table(result))
     if figures:
-        from colav.plotting.track_figures import write_track_figure
+        from colav.plotting.trajectories import write_track_figure
 
         o = result.own
         for r in result.targets:
