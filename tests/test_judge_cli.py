@@ -199,7 +199,7 @@ def test_missing_sog_cog_names_line_and_field(tmp_path, capsys, col, value):
     assert f"{path}, line {k + 2}, field {col!r}" in msg and "not available" in msg
 
 
-@pytest.mark.parametrize("value,problem", [("", "value missing"), ("91", "outside")])
+@pytest.mark.parametrize("value,problem", [("", "value missing"), ("91", "not available")])
 def test_missing_lat_names_line_and_field(tmp_path, capsys, value, problem):
     rows = _head_on_rows()
     rows[9][HEADER.index("lat")] = value

@@ -151,7 +151,7 @@ def test_missing_render_extra_names_install_command(monkeypatch):
     obs, _ = env.reset(seed=0)
     obs, r, *_ = env.step(np.array([1.0, 0.0], np.float32))  # the core still works
     assert np.isfinite(r)
-    with pytest.raises(MissingRenderExtra, match=r'pip install "colav\[render\]"'):
+    with pytest.raises(MissingRenderExtra, match=r'pip install "colav-drl\[render\]"'):
         env.render()
     # Headless training without the extra: no render mode, no pygame needed.
     env = ColavEnv()
@@ -193,7 +193,7 @@ def test_missing_video_extra_names_install_command(tmp_path, short_record, monke
     from colav.plotting.video import MissingVideoExtra, write_video
 
     monkeypatch.setitem(sys.modules, "imageio_ffmpeg", None)
-    with pytest.raises(MissingVideoExtra, match=r'pip install "colav\[video\]"'):
+    with pytest.raises(MissingVideoExtra, match=r'pip install "colav-drl\[video\]"'):
         write_video(short_record, tmp_path / "ep.mp4", every=20)
 
 
