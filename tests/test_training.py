@@ -21,7 +21,7 @@ from stable_baselines3.common.vec_env import DummyVecEnv  # noqa: E402
 
 from colav.config import ConfigError  # noqa: E402
 from colav.training import TrainConfig, load_hyperparams, resume, train  # noqa: E402
-from colav.training.callbacks import latest_checkpoint  # noqa: E402
+from colav.training.callbacks import checkpoints, latest_checkpoint  # noqa: E402
 
 TINY_YAML = """
 colav/MovingObstacles-v0:
@@ -342,3 +342,149 @@ def test_resume_extends_a_finished_run(tiny, tmp_path):
     assert json.loads((run / "config.json").read_text())["train"]["total_timesteps"] == 1024
     timing = json.loads((run / "timing.json").read_text())["segments"]
     assert [s["steps_end"] for s in timing] == [512, 1024]
+
+
+# -- reliability: resume, --steps, restart, config.json (issue 16) ------------------------------
+
+def _weights(path) -> dict:
+    model = PPO.load(path, device="cpu")
+    return {k: v.numpy().copy() for k, v in model.policy.state_dict().items()}
+
+
+def _same(a: dict, b: dict) -> bool:
+    return a.keys() == b.keys() and all(np.array_equal(a[k], b[k]) for k in a)
+
+
+def test_resume_never_overwrites_a_finished_model(tiny, tmp_path, capsys):
+    """One update (2 envs x 64 steps): the checkpoint at 128 steps is written before that
+    update, so it holds untrained weights; resuming the finished run must not install them."""
+    from colav.cli import main
+    from colav.training.ppo import RunFinishedError
+
+    run = train(cfg_for(tiny, seed=5, total_timesteps=128, checkpoint_freq=128),
+                tmp_path / "run")
+    final = run / "final_model.zip"
+    before, mtime = _weights(final), final.stat().st_mtime_ns
+    assert not _same(before, _weights(run / "checkpoints" / "ckpt_128.zip"))
+    with pytest.raises(RunFinishedError, match="finished"):
+        resume(run)
+    with pytest.raises(SystemExit) as exc:
+        main(["train", "--resume", str(run), "--no-progress"])
+    assert exc.value.code not in (0, None)
+    assert "finished" in str(exc.value.code) and "--steps" in str(exc.value.code)
+    with pytest.raises(RunFinishedError, match="not above"):
+        resume(run, 128)
+    assert final.stat().st_mtime_ns == mtime and _same(before, _weights(final))
+    # Extending it still works, and starts from the final model, not the older checkpoint.
+    resume(run, 256)
+    model = PPO.load(final, device="cpu")
+    assert model.num_timesteps == 256 and model._n_updates == 2 * model.n_epochs
+    assert "resumed from final_model.zip at 128 steps" in (run / "train.log").read_text()
+
+
+def test_resume_skips_a_corrupt_checkpoint_and_names_it(tiny, tmp_path):
+    run = train(cfg_for(tiny, seed=6), tmp_path / "run")  # checkpoints at 256 and 512
+    (run / "final_model.zip").unlink()                      # as if killed in the last update
+    (run / "timing.json").unlink()
+    bad = run / "checkpoints" / "ckpt_512.zip"
+    bad.write_bytes(b"PK\x03\x04 not a zip any more")
+    with pytest.warns(UserWarning, match="ckpt_512.zip") as rec:
+        resume(run)
+    assert any(str(bad) in str(w.message) for w in rec)
+    assert PPO.load(run / "final_model.zip").num_timesteps == 512
+    assert "resumed from ckpt_256.zip at 256 steps" in (run / "train.log").read_text()
+    # Nothing readable at all: it restarts from scratch, the unreadable files kept aside.
+    for _, path in [(0, run / "final_model.zip"), *checkpoints(run)]:
+        path.write_bytes(b"garbage")
+    with pytest.warns(UserWarning, match="no readable model"):
+        resume(run)
+    assert PPO.load(run / "final_model.zip").num_timesteps == 512
+    old = sorted(p.name for p in (run / "discarded" / "attempt1" / "checkpoints").iterdir())
+    assert old == ["ckpt_256.zip", "ckpt_512.zip"]
+    assert (run / "discarded" / "attempt1" / "final_model.zip").read_bytes() == b"garbage"
+
+
+def test_resume_of_a_run_killed_in_its_last_update_finishes_it(tiny, tmp_path, capsys):
+    """The newest checkpoint is at the run's total but from before the last update: resume
+    does that update again (one more PPO update) instead of copying the checkpoint."""
+    run = train(cfg_for(tiny, seed=6, total_timesteps=128, checkpoint_freq=128),
+                tmp_path / "run")
+    (run / "final_model.zip").unlink()
+    (run / "timing.json").unlink()
+    resume(run)
+    model = PPO.load(run / "final_model.zip")
+    assert model.num_timesteps == 256 and model._n_updates == model.n_epochs
+    assert json.loads((run / "config.json").read_text())["train"]["total_timesteps"] == 256
+    assert "256" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("steps", ["0", "-5", "abc", "1.5"])
+def test_invalid_steps_are_refused(tiny, tmp_path, steps, capsys):
+    from colav.cli import main
+
+    out = tmp_path / "run"
+    with pytest.raises(SystemExit) as exc:
+        main(["train", "--out", str(out), "--hyperparams", str(tiny), "--steps", steps,
+              "--vec-env", "dummy", "--no-progress"])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert "--steps" in err and "positive integer" in err
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("steps", [0, -5, 2.5, True])
+def test_invalid_total_timesteps_raise(tiny, tmp_path, steps):
+    with pytest.raises(ConfigError, match="total_timesteps"):
+        train(cfg_for(tiny, total_timesteps=steps), tmp_path / "run")
+    assert not (tmp_path / "run").exists()
+
+
+def test_steps_are_rounded_up_to_whole_updates_with_a_message(tiny, tmp_path, capsys):
+    run = train(cfg_for(tiny, seed=1, total_timesteps=200), tmp_path / "run")
+    err = capsys.readouterr().err
+    assert "200" in err and "256" in err and "rounded up" in err
+    assert json.loads((run / "config.json").read_text())["train"]["total_timesteps"] == 256
+    assert PPO.load(run / "final_model.zip").num_timesteps == 256
+    resume(run, 300)  # an extension is rounded the same way
+    assert "rounded up" in capsys.readouterr().err
+    assert json.loads((run / "config.json").read_text())["train"]["total_timesteps"] == 384
+    assert PPO.load(run / "final_model.zip").num_timesteps == 384
+    run2 = train(cfg_for(tiny, seed=1, total_timesteps=256), tmp_path / "run2")
+    assert "rounded" not in capsys.readouterr().err  # a whole number of updates: exact
+    assert PPO.load(run2 / "final_model.zip").num_timesteps == 256
+
+
+def test_a_run_that_died_before_its_first_checkpoint_can_be_restarted(tiny, tmp_path,
+                                                                      monkeypatch, capsys):
+    from colav.training.callbacks import ColavCallback
+
+    def dies(self):
+        raise RuntimeError("killed")
+
+    cfg = cfg_for(tiny, seed=7, total_timesteps=256, checkpoint_freq=10**6)
+    with monkeypatch.context() as m:
+        m.setattr(ColavCallback, "_on_rollout_end", dies)
+        with pytest.raises(RuntimeError, match="killed"):
+            train(cfg, tmp_path / "a")
+        with pytest.raises(RuntimeError, match="killed"):
+            train(cfg, tmp_path / "b")
+    for d in ("a", "b"):
+        assert (tmp_path / d / "config.json").exists()
+        assert latest_checkpoint(tmp_path / d) is None
+    # Resume starts it from scratch, a new train() in the same --out starts it again.
+    resume(tmp_path / "a")
+    assert "from scratch" in capsys.readouterr().err
+    train(cfg, tmp_path / "b")
+    assert "restart" in capsys.readouterr().err
+    pa = _params(tmp_path / "a" / "final_model.zip")
+    pb = _params(tmp_path / "b" / "final_model.zip")
+    ref = train(cfg, tmp_path / "ref")
+    assert _same(pa, _params(ref / "final_model.zip")) and _same(pb, pa)
+    for d in ("a", "b"):  # the failed attempt's files are set aside, not mixed in
+        mons = sorted(p.name for p in (tmp_path / d / "monitor").glob("*.monitor.csv"))
+        assert mons == ["rank0.s0.monitor.csv", "rank1.s0.monitor.csv"]
+        assert [p.name for p in (tmp_path / d / "tb").iterdir()] == ["ppo_1"]
+        assert (tmp_path / d / "discarded" / "attempt1" / "tb" / "ppo_1").is_dir()
+    # A run with a model is still never overwritten by train().
+    with pytest.raises(FileExistsError, match="--resume"):
+        train(cfg, tmp_path / "a")

@@ -6,24 +6,40 @@ import argparse
 import json
 
 
-def _run(args) -> int:
-    from colav.training import TrainConfig, resume, train
+def _positive_int(text: str) -> int:
+    """argparse type: a positive integer (``200000`` or ``200_000``)."""
+    try:
+        value = int(text)
+    except ValueError:
+        value = None
+    if value is None or value <= 0:
+        raise argparse.ArgumentTypeError(f"must be a positive integer, got {text!r}")
+    return value
 
-    if args.resume:
-        run = resume(args.resume, args.steps)
-    else:
-        if not args.out:
-            raise SystemExit("colav train: --out RUN_DIR is required (or --resume RUN_DIR)")
-        env_kwargs = json.loads(args.env_kwargs) if args.env_kwargs else {}
-        cfg = TrainConfig(env_id=args.env, reward=args.reward, hyperparams=args.hyperparams,
-                          seed=args.seed, total_timesteps=args.steps, n_envs=args.n_envs,
-                          vec_env=args.vec_env, checkpoint_freq=args.checkpoint_freq,
-                          stop_rule=args.stop_rule, progress_bar=not args.no_progress,
-                          env_kwargs=env_kwargs, init_policy=args.init_policy,
-                          init_model=args.init_model,
-                          init_log_std=args.init_log_std,
-                          init_thrust_scale=args.init_thrust_scale)
-        run = train(cfg, args.out)
+
+def _run(args) -> int:
+    from colav.config import ConfigError
+    from colav.training import TrainConfig, resume, train
+    from colav.training.ppo import RunFinishedError
+
+    try:
+        if args.resume:
+            run = resume(args.resume, args.steps)
+        else:
+            if not args.out:
+                raise SystemExit("colav train: --out RUN_DIR is required (or --resume RUN_DIR)")
+            env_kwargs = json.loads(args.env_kwargs) if args.env_kwargs else {}
+            cfg = TrainConfig(env_id=args.env, reward=args.reward, hyperparams=args.hyperparams,
+                              seed=args.seed, total_timesteps=args.steps, n_envs=args.n_envs,
+                              vec_env=args.vec_env, checkpoint_freq=args.checkpoint_freq,
+                              stop_rule=args.stop_rule, progress_bar=not args.no_progress,
+                              env_kwargs=env_kwargs, init_policy=args.init_policy,
+                              init_model=args.init_model,
+                              init_log_std=args.init_log_std,
+                              init_thrust_scale=args.init_thrust_scale)
+            run = train(cfg, args.out)
+    except (ConfigError, RunFinishedError, FileExistsError, FileNotFoundError) as exc:
+        raise SystemExit(f"colav train: {exc}") from exc
     print(f"run directory: {run}")
     print(f"model: {run / 'final_model.zip'}; figures: colav plot training {run}")
     return 0
@@ -42,20 +58,25 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="reward design")
     p.add_argument("--out", help="new run directory")
     p.add_argument("--resume", metavar="RUN_DIR",
-                   help="continue RUN_DIR from its last checkpoint (same optimizer state and "
-                        "step counter)")
+                   help="continue RUN_DIR from its newest readable checkpoint (same optimizer "
+                        "state and step counter); a finished run is left as it is (error) "
+                        "unless --steps extends it; a run that stopped before its first "
+                        "checkpoint restarts from scratch")
     p.add_argument("--seed", type=int, default=0, help="seed (env rank r gets seed + r)")
     p.add_argument("--env", default="colav/MovingObstacles-v0", help="registered env id")
     p.add_argument("--hyperparams", default="thesis",
                    help="named set (thesis, fast) or path to an rl-zoo3 style YAML")
-    p.add_argument("--steps", type=int, default=None,
-                   help="total env steps (default: n_timesteps of the hyperparameter set); with "
-                        "--resume, a larger total extends the run")
-    p.add_argument("--n-envs", type=int, default=None, help="parallel envs (default: set's)")
+    p.add_argument("--steps", type=_positive_int, default=None,
+                   help="total env steps (default: n_timesteps of the hyperparameter set), "
+                        "rounded up to whole PPO updates (n_steps x n_envs) with a message; "
+                        "config.json records the total trained; with --resume, a larger total "
+                        "extends the run")
+    p.add_argument("--n-envs", type=_positive_int, default=None,
+                   help="parallel envs (default: set's)")
     p.add_argument("--vec-env", default="auto", choices=["auto", "grouped", "subproc", "dummy"],
                    help="vectorisation: grouped = one worker process per core running several "
                         "envs; subproc = SB3 SubprocVecEnv; dummy = in-process")
-    p.add_argument("--checkpoint-freq", type=int, default=50_000,
+    p.add_argument("--checkpoint-freq", type=_positive_int, default=50_000,
                    help="checkpoint every N env steps")
     p.add_argument("--stop-rule", action="store_true",
                    help="stop when no collision in the last 500 episodes and the reward has "

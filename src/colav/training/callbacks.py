@@ -156,12 +156,19 @@ class ColavCallback(BaseCallback):
         return final
 
 
-def latest_checkpoint(run_dir) -> Path | None:
-    """The checkpoint with the most steps in ``run_dir/checkpoints`` (None if none)."""
+def checkpoints(run_dir) -> list[tuple[int, Path]]:
+    """``(steps, path)`` of every checkpoint in ``run_dir/checkpoints``, fewest steps first."""
     ckpts = []
     for p in (Path(run_dir) / "checkpoints").glob("ckpt_*.zip"):
         try:
             ckpts.append((int(p.stem.split("_")[1]), p))
         except (IndexError, ValueError):
             continue
-    return max(ckpts)[1] if ckpts else None
+    return sorted(ckpts)
+
+
+def latest_checkpoint(run_dir) -> Path | None:
+    """The checkpoint with the most steps in ``run_dir/checkpoints`` (None if none). It may be
+    unreadable (a damaged disk): :func:`colav.training.resume` then falls back to an older one."""
+    ckpts = checkpoints(run_dir)
+    return ckpts[-1][1] if ckpts else None

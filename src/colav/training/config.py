@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import ast
+import numbers
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -77,6 +78,22 @@ class TrainConfig:
     clipped action is then always full thrust and no exploration noise ever slows the ship.
     Scaling the row back towards 1 keeps the full-thrust behaviour but lets the noise reach
     lower thrust again (docs/agents.md: not enough by itself to learn slowing down)."""
+
+    def __post_init__(self):
+        check_count("total_timesteps", self.total_timesteps, optional=True)
+        check_count("n_envs", self.n_envs, optional=True)
+        check_count("checkpoint_freq", self.checkpoint_freq)
+
+
+def check_count(name: str, value, optional: bool = False) -> int | None:
+    """``value`` if it is a positive integer (or None when ``optional``), else
+    :class:`~colav.config.ConfigError` naming ``name`` and the value."""
+    if value is None and optional:
+        return None
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value <= 0:
+        raise ConfigError(f"{name} must be a positive integer"
+                          f"{' or None' if optional else ''}, got {value!r}")
+    return int(value)
 
 
 def _policy_kwargs(text: str) -> dict:

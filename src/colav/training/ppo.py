@@ -11,6 +11,8 @@ Run directory (self-describing)::
     RUN/final_model.zip        the trained model
     RUN/train.log              one progress line per rollout
     RUN/timing.json            wall time split: env stepping vs learning
+    RUN/discarded/attempt<k>/  monitor, TensorBoard and log files of an attempt that died
+                               before its first checkpoint and was restarted
 """
 
 from __future__ import annotations
@@ -20,8 +22,11 @@ import functools
 import json
 import os
 import platform
+import shutil
 import subprocess
+import sys
 import time
+import warnings
 from pathlib import Path
 
 import gymnasium as gym
@@ -36,9 +41,32 @@ from stable_baselines3.common.vec_env import DummyVecEnv, SubprocVecEnv
 import colav
 from colav.config import ConfigError, to_dict
 from colav.envs.wrappers import EPISODE_KEYS, EpisodeStats
-from colav.training.callbacks import ColavCallback, latest_checkpoint
-from colav.training.config import TrainConfig, _policy_kwargs, load_hyperparams
+from colav.training.callbacks import ColavCallback, checkpoints
+from colav.training.config import (
+    TrainConfig,
+    _policy_kwargs,
+    check_count,
+    load_hyperparams,
+)
 from colav.training.vec_env import GroupedSubprocVecEnv
+
+
+class RunFinishedError(RuntimeError):
+    """:func:`resume` of a run whose final model already reached its total: nothing was
+    written. Extend the run with a larger ``total_timesteps`` instead."""
+
+
+class CheckpointWarning(UserWarning):
+    """A checkpoint (or final model) of a run could not be read and was skipped."""
+
+
+def _say(msg: str, run_dir: Path | None = None) -> None:
+    """A message for the user: on stderr, and as a line of the run's train.log."""
+    print(f"colav train: {msg}", file=sys.stderr, flush=True)
+    if run_dir is not None and run_dir.is_dir():
+        with open(run_dir / "train.log", "a", encoding="utf-8") as fh:
+            fh.write(msg + "\n")
+
 
 _PPO_KEYS = ("n_steps", "batch_size", "n_epochs", "gamma", "gae_lambda", "learning_rate",
              "ent_coef", "vf_coef", "clip_range", "max_grad_norm", "use_sde", "sde_sample_freq")
@@ -102,10 +130,14 @@ def _full_config(cfg: TrainConfig, hp: dict) -> dict:
 
 def _learn(model, cb: ColavCallback, total: int, run_dir: Path, reset: bool) -> Path:
     t0 = time.perf_counter()
+    start = 0 if reset else int(model.num_timesteps)
     model.learn(total_timesteps=total if reset else max(0, total - model.num_timesteps),
                 callback=cb, reset_num_timesteps=reset, tb_log_name="ppo",
                 progress_bar=False)
     wall = time.perf_counter() - t0
+    if int(model.num_timesteps) <= start:  # never replace a final model by an unchanged one
+        raise RuntimeError(f"{run_dir}: no training step was done (at {start} steps, total "
+                           f"{total}); final_model.zip left as it is")
     final = run_dir / "final_model.zip"
     tmp = run_dir / ".final_model.tmp.zip"
     model.save(tmp)
@@ -178,84 +210,261 @@ def warm_start_model(model: PPO, init_model: str) -> None:
     model.policy.load_state_dict(src)
 
 
-def train(cfg: TrainConfig, out_dir) -> Path:
-    """Train a PPO agent; returns the run directory. Refuses to overwrite an existing run."""
-    run_dir = Path(out_dir)
-    if cfg.init_policy is not None and cfg.init_model is not None:
-        raise ConfigError("init_policy and init_model are exclusive: give one warm start")
-    if cfg.init_model is not None:
-        _init_model_path(cfg.init_model)  # fail before anything is written
-    if (run_dir / "config.json").exists():
-        raise FileExistsError(f"{run_dir} already holds a run; use resume() / --resume, or "
-                              f"choose another --out")
-    run_dir.mkdir(parents=True, exist_ok=True)
-    hp = load_hyperparams(cfg.hyperparams, cfg.env_id)
-    n_envs = int(cfg.n_envs or hp.get("n_envs", 8))
-    total = int(cfg.total_timesteps or hp.get("n_timesteps", 1_000_000))
-    cfg = dataclasses.replace(cfg, n_envs=n_envs, total_timesteps=total)
-    full = _full_config(cfg, hp)
-    (run_dir / "config.json").write_text(json.dumps(full, indent=2, default=str))
+def _update_size(hp: dict, n_envs: int) -> int:
+    """Env steps of one PPO update: n_steps (SB3's default 2048) x n_envs."""
+    return int(hp.get("n_steps", 2048)) * int(n_envs)
+
+
+def _whole_updates(steps: int, update: int) -> int:
+    """``steps`` rounded up to a whole number of PPO updates of ``update`` env steps."""
+    return -(-int(steps) // update) * update
+
+
+def _rounding_note(what: str, steps: int, total: int, hp: dict, n_envs: int) -> str:
+    n = total // _update_size(hp, n_envs)
+    return (f"{what} {steps} rounded up to {total} = {n} PPO update{'s' * (n != 1)} of "
+            f"{_update_size(hp, n_envs)} env steps (n_steps {hp.get('n_steps', 2048)} x "
+            f"{n_envs} envs; PPO only trains on whole rollouts); config.json records {total}")
+
+
+def _models_in(run_dir: Path) -> str | None:
+    """What of a trained model ``run_dir`` holds ("final_model.zip", "3 checkpoints"), or None."""
+    found = []
+    if (run_dir / "final_model.zip").exists():
+        found.append("final_model.zip")
+    n = len(checkpoints(run_dir))
+    if n:
+        found.append(f"{n} checkpoint{'s' * (n != 1)}")
+    return " and ".join(found) or None
+
+
+def _set_aside(run_dir: Path, models: bool = False) -> Path | None:
+    """Move the monitor, TensorBoard, log and timing files of a run attempt that left no
+    readable model (and with ``models`` its unreadable model files) to
+    ``run_dir/discarded/attempt<k>``, so that a restart does not mix them in; that folder."""
+    names = ("monitor", "tb", "train.log", "timing.json")
+    names += ("final_model.zip", "checkpoints") if models else ()
+    names = [n for n in names if (run_dir / n).exists()]
+    if not names:
+        return None
+    k = 1
+    while (run_dir / "discarded" / f"attempt{k}").exists():
+        k += 1
+    dest = run_dir / "discarded" / f"attempt{k}"
+    dest.mkdir(parents=True)
+    for n in names:
+        shutil.move(str(run_dir / n), str(dest / n))
+    return dest
+
+
+def _fit_new(cfg: TrainConfig, hp: dict, run_dir: Path) -> Path:
+    """Build a fresh model (warm starts included) and train it from step 0 to the total."""
     torch.set_num_threads(cfg.torch_threads)
     set_random_seed(cfg.seed)
-    venv = make_vec_env(cfg, n_envs, run_dir, segment=0)
-    kwargs = {k: hp[k] for k in _PPO_KEYS if k in hp}
-    policy_kwargs = _policy_kwargs(hp["policy_kwargs"]) if "policy_kwargs" in hp else None
-    model = PPO(hp.get("policy", "MlpPolicy"), venv, seed=cfg.seed, device="cpu",
-                tensorboard_log=str(run_dir / "tb"), policy_kwargs=policy_kwargs, verbose=0,
-                **kwargs)
-    if cfg.init_policy is not None:
-        warm_start(model, cfg.init_policy, cfg.init_log_std, cfg.init_thrust_scale)
-    if cfg.init_model is not None:
-        warm_start_model(model, cfg.init_model)
-    cb = ColavCallback(run_dir, total, cfg.checkpoint_freq, cfg.progress_bar, cfg.stop_rule,
-                       cfg.stop_window, cfg.plateau_tol)
+    venv = make_vec_env(cfg, int(cfg.n_envs), run_dir, segment=0)
     try:
-        _learn(model, cb, total, run_dir, reset=True)
+        kwargs = {k: hp[k] for k in _PPO_KEYS if k in hp}
+        policy_kwargs = _policy_kwargs(hp["policy_kwargs"]) if "policy_kwargs" in hp else None
+        model = PPO(hp.get("policy", "MlpPolicy"), venv, seed=cfg.seed, device="cpu",
+                    tensorboard_log=str(run_dir / "tb"), policy_kwargs=policy_kwargs,
+                    verbose=0, **kwargs)
+        if cfg.init_policy is not None:
+            warm_start(model, cfg.init_policy, cfg.init_log_std, cfg.init_thrust_scale)
+        if cfg.init_model is not None:
+            warm_start_model(model, cfg.init_model)
+        cb = ColavCallback(run_dir, int(cfg.total_timesteps), cfg.checkpoint_freq,
+                           cfg.progress_bar, cfg.stop_rule, cfg.stop_window, cfg.plateau_tol)
+        _learn(model, cb, int(cfg.total_timesteps), run_dir, reset=True)
     finally:
         venv.close()
     return run_dir
 
 
-def resume(run_dir, total_timesteps: int | None = None) -> Path:
-    """Continue the run in ``run_dir`` from its latest checkpoint to its total_timesteps.
+def train(cfg: TrainConfig, out_dir) -> Path:
+    """Train a PPO agent; returns the run directory.
 
-    The checkpoint restores the policy, the optimizer state and the step counter. Training
-    steps after that checkpoint (at most one checkpoint interval) are redone. A larger
-    ``total_timesteps`` extends the run (written to its config.json); the env workers are
-    re-seeded at the resume step, so an extended run is not bit-identical to one started
-    with the larger budget.
+    ``total_timesteps`` is rounded up to whole PPO updates (n_steps x n_envs env steps, the
+    only unit PPO trains in), with a message; config.json records the rounded total, which the
+    final model reaches exactly. Refuses a directory that holds a model (a final model or a
+    checkpoint: :func:`resume` continues it); a run that died before its first checkpoint is
+    restarted from scratch, its partial files moved to ``discarded/attempt<k>``.
+    """
+    run_dir = Path(out_dir)
+    if cfg.init_policy is not None and cfg.init_model is not None:
+        raise ConfigError("init_policy and init_model are exclusive: give one warm start")
+    if cfg.init_model is not None:
+        _init_model_path(cfg.init_model)  # fail before anything is written
+    restart = (run_dir / "config.json").exists()
+    if restart and _models_in(run_dir):
+        raise FileExistsError(f"{run_dir} already holds a run ({_models_in(run_dir)}); "
+                              f"continue it with resume() / colav train --resume {run_dir}, "
+                              f"or choose another --out")
+    hp = load_hyperparams(cfg.hyperparams, cfg.env_id)
+    n_envs = check_count("n_envs", cfg.n_envs or hp.get("n_envs", 8))
+    if cfg.total_timesteps is not None:
+        requested, what = int(cfg.total_timesteps), "total_timesteps (--steps)"
+    else:
+        raw = hp.get("n_timesteps", 1_000_000)
+        requested = check_count("n_timesteps of the hyperparameter set",
+                                int(raw) if float(raw).is_integer() else raw)
+        what = "the hyperparameter set's n_timesteps"
+    total = _whole_updates(requested, _update_size(hp, n_envs))
+    cfg = dataclasses.replace(cfg, n_envs=n_envs, total_timesteps=total)
+    full = _full_config(cfg, hp)  # builds the env once: a bad env config fails here
+    if restart:
+        aside = _set_aside(run_dir)
+        _say(f"{run_dir} holds a run that stopped before its first checkpoint (no model to "
+             f"continue): restarting it from scratch with this config"
+             + (f"; its partial files are in {aside}" if aside else ""), run_dir)
+    run_dir.mkdir(parents=True, exist_ok=True)
+    if total != requested:
+        _say(_rounding_note(what, requested, total, hp, n_envs), run_dir)
+    (run_dir / "config.json").write_text(json.dumps(full, indent=2, default=str))
+    return _fit_new(cfg, hp, run_dir)
+
+
+def _load(path: Path, bad: list) -> PPO | None:
+    """The PPO model in ``path``, or None (and ``(path, error)`` appended to ``bad``)."""
+    try:
+        return PPO.load(path, device="cpu")
+    except Exception as exc:  # noqa: BLE001 - a torn or foreign file fails in many ways
+        bad.append((path, f"{type(exc).__name__}: {exc}"))
+        return None
+
+
+def _newest_model(run_dir: Path) -> tuple[Path | None, PPO | None]:
+    """The readable model with the most steps among the checkpoints and the final model (the
+    final model on a tie: a checkpoint at the total predates the last update); every
+    unreadable file skipped is named in a :class:`CheckpointWarning`."""
+    bad: list = []
+    best: tuple[Path | None, PPO | None] = (None, None)
+    final = run_dir / "final_model.zip"
+    fmodel = _load(final, bad) if final.exists() else None
+    floor = int(fmodel.num_timesteps) if fmodel is not None else -1
+    for steps, path in reversed(checkpoints(run_dir)):
+        if steps <= floor:
+            break
+        model = _load(path, bad)
+        if model is not None:
+            best = (path, model)
+            break
+    if best[1] is None and fmodel is not None:
+        best = (final, fmodel)
+    for path, err in bad:
+        then = (f"resuming from {best[0].name}, the newest readable model" if best[1] is not None
+                else "no readable model is left")
+        msg = f"{path} is unreadable ({err}); skipped it, {then}"
+        warnings.warn(msg, CheckpointWarning, stacklevel=3)
+        _say(f"warning: {msg}", run_dir)
+    return best
+
+
+def _stopped_by_rule_at(run_dir: Path, steps: int) -> bool:
+    path = run_dir / "timing.json"
+    try:
+        seg = json.loads(path.read_text())["segments"][-1]
+    except (OSError, ValueError, KeyError, IndexError):
+        return False
+    return bool(seg.get("stopped_by_rule")) and int(seg.get("steps_end", -1)) == steps
+
+
+def resume(run_dir, total_timesteps: int | None = None) -> Path:
+    """Continue the run in ``run_dir`` from its newest readable model to its total_timesteps.
+
+    The newest of its checkpoints and its final model is loaded (policy, optimizer state and
+    step counter); an unreadable one is skipped with a :class:`CheckpointWarning` naming it.
+    Training steps after a checkpoint (at most one checkpoint interval) are redone; from a
+    checkpoint written during a rollout the run ends at the first whole PPO update at or
+    above the total (up to one update more). A larger ``total_timesteps`` (rounded up to whole
+    updates, written to its config.json) extends the run, from its final model when it is
+    finished; the env workers are re-seeded at the resume step, so an extended run is not
+    bit-identical to one started with the larger budget.
+
+    A finished run (its final model at the total, or stopped by the stopping rule) is never
+    overwritten: :class:`RunFinishedError`, nothing written, unless ``total_timesteps`` is above
+    the final model's steps. A run with no readable model (it died before its first
+    checkpoint) restarts from scratch with its config.json, its partial files moved to
+    ``discarded/attempt<k>``.
     """
     run_dir = Path(run_dir)
     cfg_path = run_dir / "config.json"
     if not cfg_path.exists():
         raise FileNotFoundError(f"{run_dir} is not a colav run directory (no config.json)")
-    full = json.loads(cfg_path.read_text())
-    tc = dict(full["train"])
     if total_timesteps is not None:
-        if int(total_timesteps) < int(tc["total_timesteps"]):
-            raise ConfigError(f"--steps {total_timesteps} is below the run's total "
-                              f"{tc['total_timesteps']}; a run can only be extended")
-        tc["total_timesteps"] = int(total_timesteps)
-        full["train"] = tc
+        check_count("total_timesteps (--steps)", total_timesteps)
+    full = json.loads(cfg_path.read_text())
+    cfg = TrainConfig(**full["train"])
+    hp = full["hyperparams"]
+    n_envs = int(cfg.n_envs)
+    update = _update_size(hp, n_envs)
+    total = int(cfg.total_timesteps)
+    wanted = None if total_timesteps is None else _whole_updates(total_timesteps, update)
+    start, model = _newest_model(run_dir)
+    if model is None:
+        if wanted is not None:
+            total = wanted
+        unreadable = _models_in(run_dir)
+        aside = _set_aside(run_dir, models=True)
+        why = (f"none of its models ({unreadable}) is readable" if unreadable else
+               f"it stopped before its first checkpoint, at {cfg.checkpoint_freq} steps")
+        _say(f"{run_dir} has no model to continue ({why}): restarting it from scratch with "
+             f"its config.json" + (f"; its earlier files are in {aside}" if aside else ""),
+             run_dir)
+        if wanted is not None and wanted != total_timesteps:
+            _say(_rounding_note("--steps", total_timesteps, wanted, hp, n_envs), run_dir)
+        cfg = dataclasses.replace(cfg, total_timesteps=total)
+        full["train"] = dataclasses.asdict(cfg)
         cfg_path.write_text(json.dumps(full, indent=2, default=str))
-    cfg = TrainConfig(**tc)
-    ckpt = latest_checkpoint(run_dir)
-    if ckpt is None:
-        raise FileNotFoundError(f"{run_dir}: no checkpoint to resume from; start a new run")
+        return _fit_new(cfg, hp, run_dir)
+    steps = int(model.num_timesteps)
+    if wanted is not None and total_timesteps < total:
+        raise ConfigError(f"--steps {total_timesteps} is below the run's total {total}; a run "
+                          f"can only be extended")
+    if start.name == "final_model.zip":
+        stopped = _stopped_by_rule_at(run_dir, steps)
+        if wanted is None and (steps >= total or stopped):
+            why = "stopped by the stopping rule" if stopped else f"its total is {total}"
+            raise RunFinishedError(
+                f"{run_dir} is finished: final_model.zip holds {steps} steps ({why}); nothing "
+                f"to resume, nothing written. To train it further, extend it: colav train "
+                f"--resume {run_dir} --steps N with N above {steps}")
+        if wanted is not None and wanted <= steps:
+            raise RunFinishedError(
+                f"{run_dir} is finished: final_model.zip holds {steps} steps, and --steps "
+                f"{total_timesteps} (in whole updates of {update}: {wanted}) is not above "
+                f"that; nothing written")
+    if wanted is not None:
+        if wanted != total_timesteps:
+            _say(_rounding_note("--steps", total_timesteps, wanted, hp, n_envs), run_dir)
+        total = wanted
+    elif steps >= total:
+        # A checkpoint at the total is written before the last update, and there is no final
+        # model: the run died in that update. Redo it: one more rollout and update.
+        total = steps + update
+        _say(f"{start.name} is at the run's total but predates its last PPO update and there "
+             f"is no final model (the run died in that update): training one more update, to "
+             f"{total} steps; config.json records {total}", run_dir)
+    if total != int(cfg.total_timesteps):
+        cfg = dataclasses.replace(cfg, total_timesteps=total)
+        full["train"] = dataclasses.asdict(cfg)
+        cfg_path.write_text(json.dumps(full, indent=2, default=str))
+    end = steps + _whole_updates(total - steps, update)
+    if end != total:
+        _say(f"training goes on in whole PPO updates of {update} env steps from {start.name} "
+             f"at {steps} steps, so it ends at {end} steps (total {total})", run_dir)
     segment = len(list((run_dir / "monitor").glob("rank0.s*.monitor.csv")))
     torch.set_num_threads(cfg.torch_threads)
-    model = PPO.load(ckpt, device="cpu")
-    set_random_seed(cfg.seed + model.num_timesteps)
-    venv = make_vec_env(cfg, int(cfg.n_envs), run_dir, segment=segment)
-    venv.seed(cfg.seed + model.num_timesteps)
+    set_random_seed(cfg.seed + steps)
+    venv = make_vec_env(cfg, n_envs, run_dir, segment=segment)
+    venv.seed(cfg.seed + steps)
     model.set_env(venv)
     model.tensorboard_log = str(run_dir / "tb")
-    cb = ColavCallback(run_dir, int(cfg.total_timesteps), cfg.checkpoint_freq, cfg.progress_bar,
+    cb = ColavCallback(run_dir, total, cfg.checkpoint_freq, cfg.progress_bar,
                        cfg.stop_rule, cfg.stop_window, cfg.plateau_tol)
     with open(run_dir / "train.log", "a", encoding="utf-8") as fh:
-        fh.write(f"resumed from {ckpt.name} at {model.num_timesteps} steps\n")
+        fh.write(f"resumed from {start.name} at {steps} steps\n")
     try:
-        _learn(model, cb, int(cfg.total_timesteps), run_dir, reset=False)
+        _learn(model, cb, total, run_dir, reset=False)
     finally:
         venv.close()
     return run_dir
