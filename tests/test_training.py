@@ -488,3 +488,36 @@ def test_a_run_that_died_before_its_first_checkpoint_can_be_restarted(tiny, tmp_
     # A run with a model is still never overwritten by train().
     with pytest.raises(FileExistsError, match="--resume"):
         train(cfg, tmp_path / "a")
+
+
+def test_env_rebuilt_from_config_json_gives_the_same_episode(tiny, tmp_path):
+    """config.json alone rebuilds the run's env, resolved reward options (COLREG term)
+    included: same observations, rewards and reward terms for a fixed action sequence."""
+    import gymnasium as gym
+
+    from colav.training.ppo import make_env_from_config
+
+    kwargs = dict(SHORT, reward_options={"colreg": {"weight": 3.0, "margin": 60.0,
+                                                    "crossing_range": 2500.0},
+                                         "risk": {"beta_cri": 2.0}})
+    run = train(cfg_for(tiny, seed=2, reward="risk", env_kwargs=kwargs, total_timesteps=128),
+                tmp_path / "run")
+    full = json.loads((run / "config.json").read_text())
+    assert full["reward"]["colreg"]["weight"] == 3.0
+    assert full["reward"]["colreg"]["latch_range"] == 1500.0  # resolved defaults too
+    ref = gym.make("colav/MovingObstacles-v0", reward="risk", **kwargs)
+    env = make_env_from_config(full)
+    assert env.spec.max_episode_steps == ref.spec.max_episode_steps
+    actions = np.random.default_rng(0).uniform(-1, 1, (300, 2))
+    colreg = 0.0
+    o1, _ = ref.reset(seed=11)
+    o2, _ = env.reset(seed=11)
+    assert np.array_equal(o1, o2)
+    for a in actions:
+        s1, s2 = ref.step(a), env.step(a)
+        assert np.array_equal(s1[0], s2[0]) and s1[1:4] == s2[1:4]
+        assert s1[4]["reward_terms"] == s2[4]["reward_terms"]
+        colreg += abs(s1[4]["reward_terms"]["colreg"])
+        if s1[2] or s1[3]:
+            break
+    assert colreg > 0  # the COLREG term took part in the episode

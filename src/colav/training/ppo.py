@@ -2,8 +2,9 @@
 
 Run directory (self-describing)::
 
-    RUN/config.json            full config: train config, hyperparameters, env config, reward,
-                               seed, colav/SB3/torch versions, git commit
+    RUN/config.json            full config: train config, hyperparameters, env config, reward
+                               with its resolved options, seed, colav/SB3/torch versions, git
+                               commit; make_env_from_config rebuilds the env from it alone
     RUN/monitor/*.monitor.csv  one SB3 Monitor CSV per env rank and run segment, with the
                                colav episode statistics as extra columns
     RUN/tb/                    TensorBoard logs (SB3 scalars + colav/* statistics)
@@ -108,24 +109,92 @@ def _git_commit() -> str:
         return "unknown"
 
 
+_MAKE_KEYS = ("max_episode_steps", "disable_env_checker")  # gym.make's own keyword arguments
+
+
+def _reward_options(reward_fn) -> dict:
+    """The options of a reward design as resolved (every field, defaults included), such that
+    ``make_reward(name, config=..., **options)`` rebuilds it; ``colreg`` is None when off."""
+    out = {}
+    for name in getattr(type(reward_fn), "options", ("config", "colreg")):
+        if name == "config":
+            continue
+        value = getattr(reward_fn, name, None)
+        if name == "colreg" and value is not None:
+            value = value.cfg
+        out[name] = None if value is None else to_dict(value)
+    return out
+
+
 def _full_config(cfg: TrainConfig, hp: dict) -> dict:
     env = gym.make(cfg.env_id, reward=cfg.reward, **cfg.env_kwargs)
-    env_cfg = to_dict(env.unwrapped.config)
+    env_cfg = env.unwrapped.config
+    fields = {f.name for f in dataclasses.fields(env_cfg)}
+    # What gym.make needs besides the env config and the reward (scenario options, say).
+    passthrough = {k: v for k, v in cfg.env_kwargs.items()
+                   if str(k).partition(".")[0] not in fields
+                   and k not in ("config", "reward_options", *_MAKE_KEYS)}
+    env_section = {"id": cfg.env_id, "max_episode_steps": env.spec.max_episode_steps,
+                   "kwargs": passthrough}
+    if "disable_env_checker" in cfg.env_kwargs:
+        env_section["disable_env_checker"] = cfg.env_kwargs["disable_env_checker"]
     reward_fn = env.unwrapped.reward_fn
-    reward_cfg = {k: to_dict(v) for k, v in vars(reward_fn).items()
-                  if dataclasses.is_dataclass(v)}
+    reward = {"name": cfg.reward, "config": to_dict(reward_fn.config),
+              **_reward_options(reward_fn)}
+    env_dict = to_dict(env_cfg)
+    dump = None
+    if callable(getattr(env.unwrapped, "config_dict", None)):  # the env's own complete dump
+        try:
+            dump = env.unwrapped.config_dict()
+        except ConfigError:  # a scenario without a typed config: the sections below suffice
+            dump = None
     env.close()
     return {
         "train": dataclasses.asdict(cfg),
         "hyperparams": hp,
-        "env_config": env_cfg,
-        "reward": {"name": cfg.reward, **reward_cfg},
+        "env": env_section,
+        **({"env_dump": dump} if dump is not None else {}),
+        "env_config": env_dict,
+        "reward": reward,
         "versions": {"colav": colav.__version__, "stable_baselines3": stable_baselines3.__version__,
                      "torch": torch.__version__, "numpy": np.__version__,
                      "python": platform.python_version()},
         "git_commit": _git_commit(),
         "created": time.strftime("%Y-%m-%dT%H:%M:%S"),
     }
+
+
+def make_env_from_config(full, **make_kwargs) -> gym.Env:
+    """The env of a training run rebuilt from its ``config.json`` alone: ``full`` is the loaded
+    dict, the file or the run directory. It uses the resolved env config, the reward name with
+    its resolved options (the COLREG term included) and the step limit that the run recorded,
+    so code defaults that changed since do not change the env; when the env dumped its own
+    complete config (``ColavEnv.config_dict``, key ``env_dump``) that is used. A run written
+    before these were recorded is rebuilt from its ``env_kwargs``. ``make_kwargs`` go to
+    ``gym.make`` (e.g. ``render_mode``)."""
+    if not isinstance(full, dict):
+        path = Path(full)
+        full = json.loads((path / "config.json" if path.is_dir() else path).read_text())
+    tr = full["train"]
+    if "env_dump" in full:
+        try:
+            from colav.envs.colav_env import make_from_config
+        except ImportError:
+            make_from_config = None
+        if make_from_config is not None and set(make_kwargs) <= {"render_mode"}:
+            env = make_from_config(full["env_dump"], **make_kwargs)
+            limit = full.get("env", {}).get("max_episode_steps")
+            if limit is None or env.spec is None or env.spec.max_episode_steps == limit:
+                return env
+            env.close()  # the dump does not carry this run's step limit: the sections below do
+    if "env" not in full:  # written before the env section and resolved reward options
+        return gym.make(tr["env_id"], reward=tr["reward"], **{**tr["env_kwargs"], **make_kwargs})
+    env, reward = full["env"], full["reward"]
+    extra = {k: env[k] for k in _MAKE_KEYS if env.get(k) is not None}
+    options = {k: v for k, v in reward.items() if k not in ("name", "config")}
+    kwargs = {**env["kwargs"], **extra, **make_kwargs}
+    return gym.make(env["id"], reward=reward["name"], config=full["env_config"],
+                    reward_options=options, **kwargs)
 
 
 def _learn(model, cb: ColavCallback, total: int, run_dir: Path, reset: bool) -> Path:
