@@ -29,7 +29,7 @@ class SB3Policy:
             from stable_baselines3 import PPO
         except ImportError:
             raise ImportError("loading an SB3 agent needs the train extra: "
-                              "pip install 'colav[train]'") from None
+                              'pip install "colav-drl[train]"') from None
 
         self.path = str(path)
         self.model = PPO.load(self.path, device="cpu")
