@@ -1,4 +1,5 @@
-"""Acceptance evaluation of an agent (issue 7/7 figures), with the baselines on the same episodes.
+"""Acceptance evaluation of an agent (the figures of docs/agents.md), with the baselines on the
+same episodes.
 
 ``python -m colav.evaluation.acceptance POLICY --out DIR [--quick]`` measures, deterministic
 policy, seeds disjoint from training (training uses seed + rank at reset only, so seeds

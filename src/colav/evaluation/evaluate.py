@@ -5,9 +5,9 @@
 
 * ``episodes.csv`` / ``summary.json``: per episode success (goal reached without collision),
   collision, grounding (collision with land), ship collision, progress, mean and max |CTE|,
-  steps, return; with the COLREG judge of :mod:`colav.colregs` (issue 4) the number of judged
-  encounters, compliant ones and hard violations per episode, and ``colreg_verdicts.csv`` with
-  every verdict;
+  steps, return; with the COLREG judge of :mod:`colav.colregs` (docs/colregs.md) the number of
+  judged encounters, compliant ones and hard violations per episode, and
+  ``colreg_verdicts.csv`` with every verdict;
 * ``records/episode_<seed>.npz``: the :class:`EpisodeRecord` of each episode;
 * ``overview_<scenario>_<seed>.png``: the map figure (thesis Fig. 4.1.1-4.1.3 / 4.2.7 style).
 
@@ -38,7 +38,7 @@ def make_policy(spec, env=None):
 
 
 def _judge():
-    """The COLREG judge of issue 4 (``colav.colregs.judge.judge_episode``) if installed."""
+    """The COLREG judge (``colav.colregs.judge.judge_episode``, docs/colregs.md) if installed."""
     try:
         from colav.colregs.judge import judge_episode
     except ImportError:

@@ -18,7 +18,8 @@ Static term (Eq. 3.4.4-3.4.5)
 
     The numerator runs over the rays whose nearest return is a static obstacle
     (``scan.static``); the denominator over **all N rays**, as the thesis prints it (the
-    predecessor summed only over rays of the same class, anchor §5.5 item 2).
+    predecessor, github.com/amalih/gym-auv ``gym_auv/objects/rewarder.py``, summed only over
+    rays of the same class).
 
 Dynamic term (Eq. 3.4.6-3.4.9)
     .. math::
