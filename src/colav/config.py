@@ -8,13 +8,18 @@ Overrides are nested mappings or dotted keys::
 
     cfg = override(EnvConfig(), {"sensor.n_rays": 90, "traffic": {"n_moving": 5}})
 
-A key that is not a field raises :class:`ConfigError`, which lists the valid keys.
+A key that is not a field raises :class:`ConfigError`, which lists the valid keys. A value
+outside its field's valid range raises :class:`ConfigError` naming the field and the range
+(:func:`check_range`, :func:`check_interval`, :func:`check_choice`, called from each config's
+``__post_init__``).
 """
 
 from __future__ import annotations
 
 import dataclasses
 import json
+import math
+import types
 import typing
 from collections.abc import Mapping
 from typing import Any, TypeVar
@@ -70,7 +75,14 @@ def override(cfg: T, overrides: Mapping[str, Any] | None = None, **kwargs: Any) 
 
 
 def _coerce(value: Any, typ: Any, key: str, owner: str) -> Any:
-    """Light type check/coercion for scalar fields (int->float, list->tuple)."""
+    """Light type check/coercion for scalar fields (int->float, list->tuple); ``X | None``
+    fields take None or an ``X``."""
+    if typing.get_origin(typ) in (typing.Union, types.UnionType):
+        args = [a for a in typing.get_args(typ) if a is not type(None)]
+        if value is None and len(args) < len(typing.get_args(typ)):
+            return None
+        if len(args) == 1:
+            typ = args[0]
     if typ is float and isinstance(value, int | float) and not isinstance(value, bool):
         return float(value)
     if typ is int and isinstance(value, bool):
@@ -99,3 +111,68 @@ def dump_json(cfg: Any, path) -> None:
     """Write the full config as JSON (used so each run stores its config beside its results)."""
     with open(path, "w", encoding="utf-8") as fh:
         json.dump(to_dict(cfg), fh, indent=2, sort_keys=True)
+
+
+# -- range checks (used by the configs' __post_init__) ---------------------------------------------
+def _interval(low, high, low_open, high_open) -> str:
+    lo = "-inf" if low is None else f"{low:g}"
+    hi = "inf" if high is None else f"{high:g}"
+    left = "(" if low_open or low is None else "["
+    right = ")" if high_open or high is None else "]"
+    return f"{left}{lo}, {hi}{right}"
+
+
+def check_range(owner: str, name: str, value: Any, low: float | None = None,
+                high: float | None = None, *, low_open: bool = False, high_open: bool = False,
+                integer: bool = False, unit: str = "-", optional: bool = False) -> None:
+    """Raise :class:`ConfigError` unless ``value`` is a finite number (an int if ``integer``)
+    in the interval; ``None`` passes when ``optional``. The message names ``owner.name``, the
+    interval and the unit, e.g. ``EnvConfig.goal_radius must be a number in (0, inf) [m]``."""
+    if value is None and optional:
+        return
+    kind = "an integer" if integer else "a number"
+    where = _interval(low, high, low_open, high_open)
+    ok = isinstance(value, int if integer else int | float) and not isinstance(value, bool)
+    if ok:
+        v = float(value)
+        ok = (math.isfinite(v)
+              and (low is None or (v > low if low_open else v >= low))
+              and (high is None or (v < high if high_open else v <= high)))
+    if not ok:
+        none = " or None" if optional else ""
+        raise ConfigError(f"{owner}.{name} must be {kind} in {where} [{unit}]{none}, "
+                          f"got {value!r}")
+
+
+def check_interval(owner: str, name: str, value: Any, low: float | None = None,
+                   high: float | None = None, *, low_open: bool = False, integer: bool = False,
+                   unit: str = "-", optional: bool = False) -> None:
+    """``value`` must be a pair ``(lo, hi)`` with ``lo <= hi``, both in the interval (``low``
+    open if ``low_open``; ``high`` closed)."""
+    if value is None and optional:
+        return
+    where = _interval(low, high, low_open, False)
+    pair = isinstance(value, tuple | list) and len(value) == 2
+    if pair:
+        try:
+            for k, v in enumerate(value):
+                check_range(owner, f"{name}[{k}]", v, low, high, low_open=low_open,
+                            integer=integer, unit=unit)
+        except ConfigError:
+            pair = False
+    if not pair or value[0] > value[1]:
+        raise ConfigError(f"{owner}.{name} must be a pair (low, high) with low <= high, both "
+                          f"in {where} [{unit}], got {value!r}")
+
+
+def check_choice(owner: str, name: str, value: Any, choices) -> None:
+    """``value`` must be one of ``choices``."""
+    if value not in tuple(choices):
+        raise ConfigError(f"{owner}.{name} must be one of {', '.join(map(repr, choices))}, "
+                          f"got {value!r}")
+
+
+def check_bool(owner: str, name: str, value: Any) -> None:
+    """``value`` must be a bool."""
+    if not isinstance(value, bool):
+        raise ConfigError(f"{owner}.{name} must be True or False, got {value!r}")
