@@ -20,7 +20,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any, NamedTuple
 
-from colav.config import ConfigError, override
+from colav.config import ConfigError, check_range, override
 
 
 @dataclass(frozen=True)
@@ -43,6 +43,15 @@ class RewardConfig:
     lam: float = 0.5
     """Fixed weighting lambda of Eq. 3.4.1 for designs without a prioritisation factor [-].
     Source: issue 1 placeholder; predecessor's initial lambda (anchor §5.2)."""
+
+    def __post_init__(self):
+        own = "RewardConfig"
+        check_range(own, "u_max", self.u_max, 0.0, 100.0, low_open=True, unit="m/s")
+        check_range(own, "gamma_r", self.gamma_r, 0.0, 100.0)
+        check_range(own, "gamma_e", self.gamma_e, 0.0, 10.0, unit="1/m")
+        check_range(own, "r_exists", self.r_exists, -1e6, 1e6)
+        check_range(own, "r_collision", self.r_collision, -1e9, 1e9)
+        check_range(own, "lam", self.lam, 0.0, 1.0)
 
 
 class RewardTerms(NamedTuple):

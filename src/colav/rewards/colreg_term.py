@@ -48,6 +48,8 @@ from dataclasses import dataclass
 from colav.colregs import encounters as enc
 from colav.colregs.presets import get_preset
 from colav.config import ConfigError
+from colav.sensing.rangefinder import SENSOR_RANGE
+
 
 @dataclass(frozen=True)
 class ColregTermConfig:
@@ -57,7 +59,7 @@ class ColregTermConfig:
     """Penalty w_c per step and ship at full violation [-]. Source: colav choice; over the
     ~100 steps of an encounter it exceeds the 10-60 return units by which the thesis rewards
     separate the two sides (docs/agents.md landscape table)."""
-    latch_range: float = 1500.0
+    latch_range: float = SENSOR_RANGE
     """Range at which a ship's situation is classified and latched [m]. Source: the sensor range
     S_r (thesis Table 3.3.2), the range at which the agent can first see the ship (the judge
     latches earlier, at its preset's r_stage2, from the recorded tracks)."""
@@ -68,7 +70,7 @@ class ColregTermConfig:
     width: float = 300.0
     """Width s of the linear ramp from penalty 0 to 1 [m]. Source: colav choice (= 2 m, so a
     collision course scores ½)."""
-    crossing_range: float = 1500.0
+    crossing_range: float = SENSOR_RANGE
     """Range within which a latched crossing ship is penalised [m]. Source: colav choice, = the
     latch range (head-on ships always use the latch range). The stage-2 runs of the shipped
     agents (commit b2f87d0) had no such limit: set 1e9 to reproduce them."""

@@ -65,6 +65,7 @@ import numpy as np
 from colav.config import ConfigError
 from colav.rewards.base import RewardConfig, RewardDesign, Transition, as_config
 from colav.rewards.qualitative import QualitativeConfig, ScanFeatures
+from colav.sensing.rangefinder import SENSOR_RANGE
 
 _TINY = 1e-12
 
@@ -104,7 +105,7 @@ class RiskConfig:
     """Weight alpha_V of u_V in Eq. 3.5.13 [-]. Source: Table 3.5.1."""
     d_l: float = 320.0
     """Minimal safe encounter distance d_L (Eq. 3.5.4-3.5.7) [m]. Source: Table 3.5.1."""
-    d_u: float = 1500.0
+    d_u: float = SENSOR_RANGE
     """Absolute safe encounter distance d_U (Eq. 3.5.4-3.5.5) [m]. Source: Table 3.5.1 (= S_r)."""
     cpa_gate: bool = False
     """Multiply each ship's CRI by sqrt(u_DCPA u_TCPA) [bool]. Source: colav option, off = thesis

@@ -27,6 +27,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from colav.config import ConfigError, check_choice, check_range
+
+SENSOR_RANGE = 1500.0
+"""Default sensor range S_r [m] (thesis Table 3.3.2, 1.5 km): the one source of every default
+that equals the sensor range (``SensorConfig.range``, the observation's cross-track scale, the
+encounters' start range, ...)."""
+
 
 @dataclass(frozen=True)
 class SensorConfig:
@@ -34,7 +41,7 @@ class SensorConfig:
 
     n_rays: int = 180
     """Number of rays N, uniform around the hull [-]. Source: thesis Table 3.3.2."""
-    range: float = 1500.0
+    range: float = SENSOR_RANGE
     """Sensor range S_r [m]. Source: thesis Table 3.3.2 (1.5 km)."""
     n_sectors: int = 9
     """Number of sectors D [-]. Source: thesis Table 3.3.2 and Eq. 3.3.2."""
@@ -58,17 +65,19 @@ class SensorConfig:
     Source: colav choice; target ships sail at most about 12 m/s."""
 
     def __post_init__(self):
-        if self.n_rays < 4 or self.n_rays % 2:
-            raise ValueError("n_rays must be an even number >= 4 (mirror symmetry)")
-        if not 1 <= self.n_sectors <= self.n_rays:
-            raise ValueError("n_sectors must be in [1, n_rays]")
-        if self.moving_pooling not in ("nearest", "feasibility"):
-            raise ValueError(f"moving_pooling must be 'nearest' or 'feasibility', got "
-                             f"{self.moving_pooling!r}")
-        for name in ("range", "gamma_c", "feasibility_width", "velocity_scale"):
-            v = getattr(self, name)
-            if not (math.isfinite(v) and v > 0):
-                raise ValueError(f"SensorConfig.{name} must be positive, got {v!r}")
+        own = "SensorConfig"
+        check_range(own, "n_rays", self.n_rays, 4, 3600, integer=True)
+        if self.n_rays % 2:
+            raise ConfigError(f"SensorConfig.n_rays must be an even integer in [4, 3600] "
+                              f"(mirror symmetry), got {self.n_rays!r}")
+        check_range(own, "n_sectors", self.n_sectors, 1, self.n_rays, integer=True)
+        check_range(own, "range", self.range, 0.0, 1e5, low_open=True, unit="m")
+        check_range(own, "gamma_c", self.gamma_c, 0.0, 1000.0, low_open=True)
+        check_range(own, "feasibility_width", self.feasibility_width, 0.0, 1e4, low_open=True,
+                    unit="m")
+        check_choice(own, "moving_pooling", self.moving_pooling, ("nearest", "feasibility"))
+        check_range(own, "velocity_scale", self.velocity_scale, 0.0, 1000.0, low_open=True,
+                    unit="m/s")
 
 
 def ray_angles(n_rays: int) -> np.ndarray:

@@ -44,6 +44,8 @@ import math
 
 import numpy as np
 
+from colav.sensing.rangefinder import SENSOR_RANGE
+
 
 def sector_partition(n_rays: int, n_sectors: int, gamma_c: float) -> np.ndarray:
     """Sector index ``kappa(i)`` of each ray, shape ``(n_rays,)``, values in ``[0, n_sectors)``."""
@@ -180,7 +182,7 @@ def _longest_run(mask: np.ndarray) -> np.ndarray:
 
 
 def feasibility_pooling(distance, n_sectors: int = 9, gamma_c: float = 10.0,
-                        width: float = 25.1, max_range: float = 1500.0) -> np.ndarray:
+                        width: float = 25.1, max_range: float = SENSOR_RANGE) -> np.ndarray:
     """Convenience wrapper: pool a full ray scan (builds the layout each call)."""
     d = np.asarray(distance, float)
     return SectorPooler(len(d), n_sectors, gamma_c, width, max_range).pool(d)
