@@ -319,7 +319,7 @@ def test_ais_figure_latch_cpa_onset_and_caption(dma_encounter, tmp_path):
                                  target_label="TS B", title="A vs B")
     ax = fig.axes[0]
     texts = _legend_texts(ax)
-    assert texts == ["OS A (not to scale)", "TS B", "100 s earlier",
+    assert texts == ["OS A (not to scale)", "TS B (not to scale)", "100 s earlier",
                      f"latch ({v.latch_range:.0f} m)", f"CPA ({v.cpa_distance:.0f} m)",
                      "OS manoeuvre onset"]
     title = ax.get_title()

@@ -817,11 +817,13 @@ def draw_track_encounter(ax, t, own, target, verdict=None, *, own_reports=None,
     tt = np.asarray(t, float)
     dt = float(np.median(np.diff(tt))) if len(tt) > 1 else 1.0
     step = max(1, round(100.0 / dt))
+    to_scale = target_length is not None
     draw_encounter(ax, rec, verdict, title, outline_step=step,
                    after_cpa=max(0, round(60.0 / dt)), own_scale=None, legend=legend, land=[],
-                   own_label=own_label, target_label=target_label,
+                   own_label=own_label,
+                   target_label=target_label + ("" if to_scale else " (not to scale)"),
                    past_label=f"{step * dt:g} s earlier", reports=(own_reports, [target_reports]),
-                   time_fmt=time_fmt, ts_frac=0.0 if target_length is not None else 0.02)
+                   time_fmt=time_fmt, ts_frac=0.0 if to_scale else 0.04)
 
 
 # -- figures ---------------------------------------------------------------------------------------
