@@ -477,7 +477,8 @@ def write_outputs(result: JudgeResult, out_dir, figures: bool = True) -> dict:
                 target_reports=s.xy[m_tg], own_label=_label(o, "OS"),
                 target_label=_label(s, "TS"),
                 title=f"{_label(o, 'OS')} vs {_label(s, 'TS')}, {utc(r.overlap[0])[:10]}",
-                time_fmt=lambda x: _when(x, result.t_ref))
+                time_fmt=lambda x: _when(x, result.t_ref), own_length=o.length,
+                target_length=s.length)
             r.figure = path
             files[f"fig_{s.mmsi}"] = path
     result.files = files
