@@ -12,16 +12,20 @@ import pytest
 
 from colav.config import ConfigError, dump_json, from_dict, override, to_dict
 from colav.dynamics.cybership2 import VesselConfig
+from colav.envs.coastal import CoastalConfig, ReplayConfig
 from colav.envs.colav_env import EnvConfig
+from colav.envs.curriculum import CurriculumConfig
+from colav.envs.encounters import EncounterConfig
 from colav.envs.scenarios import TrafficConfig
 from colav.rewards.base import RewardConfig
-from colav.rewards.qualitative import QualitativeConfig
 from colav.rewards.colreg_term import ColregTermConfig
+from colav.rewards.qualitative import QualitativeConfig
 from colav.rewards.risk import RiskConfig
 from colav.sensing.rangefinder import SensorConfig
 
 CONFIGS = [VesselConfig, SensorConfig, TrafficConfig, RewardConfig, EnvConfig,
-           QualitativeConfig, RiskConfig, ColregTermConfig]
+           QualitativeConfig, RiskConfig, ColregTermConfig, EncounterConfig, CurriculumConfig,
+           CoastalConfig, ReplayConfig]
 
 
 def field_docstrings(cls) -> dict[str, str]:

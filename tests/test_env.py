@@ -151,7 +151,7 @@ def test_info_keys_and_termination_labels():
     _, info = env.reset(seed=2)
     for key in ("collision", "progress", "cross_track_error", "goal_distance", "reward_terms"):
         assert key in info
-    assert env.spec.max_episode_steps == 2000
+    assert env.unwrapped.config.max_episode_steps == 2000   # the env's own step limit
 
 
 def test_collision_terminates_and_is_geometric():

@@ -30,11 +30,13 @@ from __future__ import annotations
 
 import functools
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
+from colav.config import check_bool, check_choice, check_interval, check_range, override
 from colav.dynamics.cybership2 import VesselState
+from colav.envs.scenarios import MAX_OBJECTS
 from colav.world.obstacles import TargetShips
 from colav.world.path import Path
 from colav.world.world import World
@@ -232,7 +234,8 @@ def _offset_starboard(line, d):
 
 
 def _timed_track(line, s0, speed, horizon, shuttle, dwell):
-    """Track ``(times, xy)`` along polyline from arc length ``s0`` at ``speed`` up to ``horizon``."""
+    """Track ``(times, xy)`` along polyline from arc length ``s0`` at ``speed`` up to
+    ``horizon``."""
     seg = np.hypot(*np.diff(line, axis=0).T)
     cum = np.r_[0.0, np.cumsum(seg)]
     L = cum[-1]
@@ -262,10 +265,65 @@ def _timed_track(line, s0, speed, horizon, shuttle, dwell):
     return np.array(times), np.array(pts)
 
 
+@dataclass(frozen=True)
+class CoastalConfig:
+    """Options of the coastline scenarios (Trondheim, Ørland-Agdenes, Froan; the env's
+    ``scenario_options``)."""
+
+    traffic: bool = True
+    """Draw synthetic target ships (False: the coastline only) [-]. Source: colav choice."""
+    n_ships: tuple[int, int] | None = None
+    """Uniform integer range (low, high) of the number of target ships per episode [-]; an int
+    n means (n, n); None: the area's ``n_ships``. Source: the area's traffic model
+    (docs/scenarios-real-world.md)."""
+    adjusted_path: bool = True
+    """Use the own-ship path with the waypoints inserted where the thesis path came within the
+    clearance of land (False: the thesis waypoints) [-]. Source: docs/scenarios-real-world.md."""
+    start_jitter: float = 15.0
+    """The own ship starts U(-a, a) to the side of the path start [m]. Source: colav choice."""
+    heading_jitter_deg: float = 10.0
+    """The initial heading is the path angle + U(-a, a) [deg]. Source: colav choice."""
+    own_nominal_speed: float = 8.0
+    """Own-ship speed used to time the aimed ships' meetings [m/s]. Source: colav choice (80 %
+    of U_max, as the training sea)."""
+    min_start_distance: float = 1000.0
+    """Minimum initial distance of a target ship from the own ship [m]. Source: colav choice (as
+    the training sea)."""
+    horizon: float | None = None
+    """Time the target-ship tracks cover [s]; None: max(max_episode_steps, 4000) x step_dt.
+    Source: colav choice (ferries shuttle until then)."""
+
+    def __post_init__(self):
+        own = "CoastalConfig"
+        check_bool(own, "traffic", self.traffic)
+        if isinstance(self.n_ships, int) and not isinstance(self.n_ships, bool):
+            object.__setattr__(self, "n_ships", (self.n_ships, self.n_ships))
+        check_interval(own, "n_ships", self.n_ships, 0, MAX_OBJECTS, integer=True,
+                       optional=True)
+        if self.n_ships is not None:
+            object.__setattr__(self, "n_ships", tuple(self.n_ships))
+        check_bool(own, "adjusted_path", self.adjusted_path)
+        check_range(own, "start_jitter", self.start_jitter, 0.0, 1000.0, unit="m")
+        check_range(own, "heading_jitter_deg", self.heading_jitter_deg, 0.0, 180.0, unit="deg")
+        check_range(own, "own_nominal_speed", self.own_nominal_speed, 0.0, 50.0, low_open=True,
+                    unit="m/s")
+        check_range(own, "min_start_distance", self.min_start_distance, 0.0, unit="m")
+        check_range(own, "horizon", self.horizon, 0.0, 1e6, low_open=True, unit="s",
+                    optional=True)
+
+
 class CoastalScenario:
-    """Base of the three thesis areas: real coastline, thesis path, synthetic traffic."""
+    """Base of the three thesis areas: real coastline, thesis path, synthetic traffic.
+
+    Options: the fields of :class:`CoastalConfig` (strict keys); ``config`` holds them with
+    ``n_ships`` and ``horizon`` resolved.
+    """
 
     name = "coastal"
+    config_class = CoastalConfig
+    uses_traffic = False
+    max_episode_steps = 3000
+    """Default step limit [-] (per area: Trondheim 3000, Ørland-Agdenes 4000, Froan 2500)."""
     map_name: str = ""
     synthetic_traffic = True
     traffic_note = SYNTHETIC_NOTE
@@ -278,22 +336,23 @@ class CoastalScenario:
     aimed_fraction: float = 0.5
     """Share of ships timed to reach the own-ship path when the own ship does [-]."""
 
-    def __init__(self, env_config=None, traffic: bool = True, n_ships=None,
-                 adjusted_path: bool = True, start_jitter: float = 15.0,
-                 heading_jitter_deg: float = 10.0, own_nominal_speed: float = 8.0,
-                 min_start_distance: float = 1000.0, horizon: float | None = None):
-        self.traffic = bool(traffic)
-        self.n_range = tuple(n_ships) if n_ships is not None else self.n_ships
-        if isinstance(n_ships, int):
-            self.n_range = (n_ships, n_ships)
-        self.adjusted_path = adjusted_path
-        self.start_jitter = float(start_jitter)
-        self.heading_jitter = math.radians(heading_jitter_deg)
-        self.own_nominal_speed = float(own_nominal_speed)
-        self.min_start_distance = float(min_start_distance)
-        steps = getattr(env_config, "max_episode_steps", 2000) if env_config else 2000
-        dt = getattr(env_config, "step_dt", 1.0) if env_config else 1.0
-        self.horizon = float(horizon) if horizon is not None else max(steps, 4000) * dt
+    def __init__(self, env_config=None, **options):
+        cfg = override(CoastalConfig(), options)
+        if cfg.n_ships is None:
+            cfg = replace(cfg, n_ships=tuple(self.n_ships))
+        if cfg.horizon is None:
+            steps = getattr(env_config, "max_episode_steps", None) or self.max_episode_steps
+            dt = env_config.step_dt if env_config is not None else 1.0
+            cfg = replace(cfg, horizon=float(max(steps, 4000) * dt))
+        self.config = cfg
+        self.traffic = cfg.traffic
+        self.n_range = cfg.n_ships
+        self.adjusted_path = adjusted_path = cfg.adjusted_path
+        self.start_jitter = float(cfg.start_jitter)
+        self.heading_jitter = math.radians(cfg.heading_jitter_deg)
+        self.own_nominal_speed = float(cfg.own_nominal_speed)
+        self.min_start_distance = float(cfg.min_start_distance)
+        self.horizon = float(cfg.horizon)
         self.region = _region(self.map_name)
         self.path = _own_path(self.map_name, adjusted_path)
         self.max_half_length = max((c.length[1] for c in self.classes), default=0.0) / 2.0
@@ -385,6 +444,7 @@ class TrondheimScenario(CoastalScenario):
     """
 
     name = "trondheim"
+    max_episode_steps = 3000
     map_name = "trondheim"
     path_clearance = 60.0
     n_ships = (6, 10)
@@ -421,6 +481,7 @@ class OrlandAgdenesScenario(CoastalScenario):
     """
 
     name = "orland_agdenes"
+    max_episode_steps = 4000
     map_name = "agdenes"
     path_clearance = 100.0
     n_ships = (6, 10)
@@ -486,6 +547,7 @@ class FroanScenario(CoastalScenario):
     """
 
     name = "froan"
+    max_episode_steps = 2500
     map_name = "froan"
     path_clearance = 30.0
     n_ships = (2, 4)
@@ -509,6 +571,37 @@ class FroanScenario(CoastalScenario):
 
 
 # -- the Göteborg real-encounter replay ------------------------------------------------------------
+@dataclass(frozen=True)
+class ReplayConfig:
+    """Options of :class:`GoteborgReplayScenario` (the env's ``scenario_options``)."""
+
+    own: str = "ferry"
+    """Which of the two ships the own ship replaces [-]: "ferry" (STENA JUTLANDICA) or "tanker"
+    (TANKSKAR); the other is replayed from its AIS track. Source: DMA AIS sample."""
+    align: str = "nominal"
+    """Replay clock [-]: "nominal" (the real closest approach happens when an own ship at
+    ``own_nominal_speed`` gets there) or "real" (the AIS clock). Source: colav choice."""
+    own_nominal_speed: float = 8.0
+    """Own-ship speed that times the nominal alignment [m/s]. Source: colav choice (80 % of
+    U_max)."""
+    time_jitter: float = 30.0
+    """The replay is shifted by U(-a, a) each episode [s]. Source: colav choice."""
+    start_jitter: float = 15.0
+    """The own ship starts U(-a, a) to the side of the path start [m]. Source: colav choice."""
+    heading_jitter_deg: float = 10.0
+    """The initial heading is the path angle + U(-a, a) [deg]. Source: colav choice."""
+
+    def __post_init__(self):
+        own = "ReplayConfig"
+        check_choice(own, "own", self.own, ("ferry", "tanker"))
+        check_choice(own, "align", self.align, ("nominal", "real"))
+        check_range(own, "own_nominal_speed", self.own_nominal_speed, 0.0, 50.0, low_open=True,
+                    unit="m/s")
+        check_range(own, "time_jitter", self.time_jitter, 0.0, 3600.0, unit="s")
+        check_range(own, "start_jitter", self.start_jitter, 0.0, 1000.0, unit="m")
+        check_range(own, "heading_jitter_deg", self.heading_jitter_deg, 0.0, 180.0, unit="deg")
+
+
 class GoteborgReplayScenario:
     """Real close-quarters crossing from DMA AIS (Göta älv, Göteborg, 2017-07-05), open water.
 
@@ -517,7 +610,8 @@ class GoteborgReplayScenario:
     ``align="nominal"`` the replay clock is shifted so that the real closest approach happens when
     an own ship at ``own_nominal_speed`` along the path reaches the real ship's position at that
     moment (the own ship starts at rest and is faster than the ferry); ``align="real"`` keeps the
-    AIS clock. ``time_jitter`` [s] shifts the replay uniformly at random each episode.
+    AIS clock. ``time_jitter`` [s] shifts the replay uniformly at random each episode. Options:
+    the fields of :class:`ReplayConfig` (strict keys).
     """
 
     name = "goteborg_replay"
@@ -526,20 +620,21 @@ class GoteborgReplayScenario:
     traffic_note = ("real AIS replay (Danish Maritime Authority data, Göta älv 2017-07-05), "
                     "treated as open water")
     MMSI = {"ferry": 265410000, "tanker": 265550210}
+    config_class = ReplayConfig
+    uses_traffic = False
+    max_episode_steps = 1500
+    """Default step limit [-]."""
 
-    def __init__(self, env_config=None, own: str = "ferry", align: str = "nominal",
-                 own_nominal_speed: float = 8.0, time_jitter: float = 30.0,
-                 start_jitter: float = 15.0, heading_jitter_deg: float = 10.0):
-        if own not in self.MMSI:
-            raise ValueError(f"own must be one of {sorted(self.MMSI)}, got {own!r}")
-        if align not in ("nominal", "real"):
-            raise ValueError("align must be 'nominal' or 'real'")
-        self.own_name, self.align = own, align
-        self.own_nominal_speed = float(own_nominal_speed)
-        self.time_jitter = float(time_jitter)
-        self.start_jitter = float(start_jitter)
-        self.heading_jitter = math.radians(heading_jitter_deg)
-        self.path, self.other, self.t0, self.cpa = _replay_data(own, align, own_nominal_speed)
+    def __init__(self, env_config=None, **options):
+        cfg = override(ReplayConfig(), options)
+        self.config = cfg
+        self.own_name, self.align = cfg.own, cfg.align
+        self.own_nominal_speed = float(cfg.own_nominal_speed)
+        self.time_jitter = float(cfg.time_jitter)
+        self.start_jitter = float(cfg.start_jitter)
+        self.heading_jitter = math.radians(cfg.heading_jitter_deg)
+        self.path, self.other, self.t0, self.cpa = _replay_data(cfg.own, cfg.align,
+                                                                 cfg.own_nominal_speed)
 
     def build(self, rng: np.random.Generator, cfg) -> World:
         path = self.path

@@ -44,13 +44,26 @@ Starting State
 Episode End
     * terminated: collision (hull overlaps an obstacle), or goal reached (within ``goal_radius``
       of the path end).
-    * truncated: the ``TimeLimit`` step limit set at registration.
+    * truncated: after ``config.max_episode_steps`` steps (the env's own limit; by default the
+      scenario's: 2000 on the training sea and the curriculum, 1500 in the encounters and the
+      replay, 3000 / 4000 / 2500 in Trondheim / Ørland-Agdenes / Froan).
+    * ``step()`` after the end raises ``RuntimeError`` until ``reset()`` (Gymnasium leaves it
+      undefined; sailing on would pass through the obstacle).
 
 Arguments
     ``gym.make(id, reward="qualitative", config=None, render_mode=None, reward_options=None,
-    scenario_options=None, **overrides)`` where
-    ``overrides`` are :class:`EnvConfig` fields (nested dicts allowed), e.g.
-    ``sensor={"n_rays": 90}``. Unknown keys raise an error listing the valid keys.
+    scenario_options=None, **overrides)`` where ``overrides`` are :class:`EnvConfig` fields
+    (nested dicts allowed), e.g. ``sensor={"n_rays": 90}`` or ``max_episode_steps=500`` with
+    ``ColavEnv`` (through ``gym.make`` use ``config={"max_episode_steps": 500}``: Gymnasium's
+    own ``max_episode_steps=`` argument only adds its ``TimeLimit`` wrapper). ``scenario_options``
+    are the fields of the scenario's typed config (:attr:`ColavEnv.scenario` ``.config``) and
+    add to the options the registered id fixes. ``reward_options`` are the reward design's
+    configs (``qualitative=``, ``risk=``, ``colreg=``; ``config=`` sets ``EnvConfig.reward``).
+    Unknown keys raise an error listing the valid keys, and every value is range checked.
+
+Config dump
+    :meth:`ColavEnv.config_dict` returns the complete, resolved configuration as a JSON-able
+    dict and :func:`make_from_config` rebuilds the same env from it (same episodes).
 
 Version History
     v0: initial release.
@@ -58,21 +71,34 @@ Version History
 
 from __future__ import annotations
 
-import importlib
+import dataclasses
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
 import gymnasium as gym
 import numpy as np
 
-from colav.config import override
+from colav.config import ConfigError, check_range, override, to_dict
 from colav.dynamics.cybership2 import VesselConfig, VesselModel
-from colav.envs.scenarios import SCENARIOS, TrafficConfig
+from colav.envs.scenarios import TrafficConfig, scenario_class
 from colav.guidance.path_following import navigate
-from colav.rewards.base import RewardConfig, Transition, make_reward
+from colav.rewards.base import (
+    REWARDS,
+    RewardConfig,
+    RewardDesign,
+    Transition,
+    make_reward,
+)
 from colav.sensing.rangefinder import SensorConfig, cast_rays, ray_angles
 from colav.sensing.sectors import SectorPooler
+
+MAX_SUBSTEPS = 1000
+"""Most integrator steps per env step (``step_dt / vessel.sim_dt``) [-]: beyond it one step
+takes seconds (``step_dt=1e6`` would hang)."""
+DEFAULT_MAX_EPISODE_STEPS = 2000
+"""Step limit of a scenario class that names none [-] (the training sea's)."""
 
 
 @dataclass(frozen=True)
@@ -84,12 +110,13 @@ class EnvConfig:
     sensor: SensorConfig = field(default_factory=SensorConfig)
     """Rangefinder suite [-]. Source: colav.sensing.rangefinder."""
     traffic: TrafficConfig = field(default_factory=TrafficConfig)
-    """Training-scenario layout [-]. Source: colav.envs.scenarios."""
+    """Training-sea layout [-], read by the ``moving_obstacles`` and ``curriculum`` scenarios
+    only (any other scenario rejects a non-default value). Source: colav.envs.scenarios."""
     reward: RewardConfig = field(default_factory=RewardConfig)
     """Shared reward constants [-]. Source: colav.rewards.base."""
     step_dt: float = 1.0
-    """Agent time step (action hold time) [s]. Source: predecessor MovingObstacles dt = 1 s
-    (anchor §1.4)."""
+    """Agent time step (action hold time) [s], in (0, 10]: beyond 10 s the own ship moves 100 m
+    between collision checks. Source: predecessor MovingObstacles dt = 1 s (gym-auv)."""
     lookahead: float = 3000.0
     """Look-ahead distance Delta_LA [m]. Source: thesis Table 3.3.2."""
     projection_window: float = 300.0
@@ -97,31 +124,82 @@ class EnvConfig:
     travel at U_max)."""
     goal_radius: float = 100.0
     """Goal reached within this distance of the path end [m]. Source: colav choice (the
-    predecessor's 50 m or 99 % progress ignored the lateral distance, anchor §2.4)."""
+    predecessor's 50 m or 99 % progress ignored the lateral distance)."""
     u_max: float = 10.0
     """Speed scale U_max of the observation [m/s]. Source: thesis Table 3.3.2."""
     yaw_rate_scale: float = 0.2
     """Yaw-rate scale of the observation [rad/s]. Source: colav choice (full-helm r = 0.12)."""
-    cte_scale: float = 1500.0
-    """Cross-track-error scale of the observation [m]. Source: colav choice (= sensor range)."""
-    max_episode_steps: int = 2000
-    """Step limit used by the registered ids (truncation) [-]. Source: colav choice: 2.5x the
-    nominal time of an 8 km path at 10 m/s."""
+    cte_scale: float | None = None
+    """Cross-track-error scale of the observation [m]; None: the sensor range
+    ``sensor.range`` (1500 m). Source: colav choice (= sensor range)."""
+    max_episode_steps: int | None = None
+    """Step limit: the env truncates the episode after this many steps [-]; None: the
+    scenario's default (its ``max_episode_steps``: 2000 on the training sea). Source: colav
+    choice: 2.5x the nominal time of an 8 km path at 10 m/s for the training sea."""
+
+    def __post_init__(self):
+        own = "EnvConfig"
+        check_range(own, "step_dt", self.step_dt, 0.0, 10.0, low_open=True, unit="s")
+        check_range(own, "lookahead", self.lookahead, 0.0, 1e5, low_open=True, unit="m")
+        check_range(own, "projection_window", self.projection_window, 0.0, 1e5,
+                    low_open=True, unit="m")
+        check_range(own, "goal_radius", self.goal_radius, 0.0, 1e5, low_open=True, unit="m")
+        check_range(own, "u_max", self.u_max, 0.0, 100.0, low_open=True, unit="m/s")
+        check_range(own, "yaw_rate_scale", self.yaw_rate_scale, 0.0, 10.0, low_open=True,
+                    unit="rad/s")
+        check_range(own, "cte_scale", self.cte_scale, 0.0, 1e6, low_open=True, unit="m",
+                    optional=True)
+        check_range(own, "max_episode_steps", self.max_episode_steps, 1, 10_000_000,
+                    integer=True, optional=True)
+        for name, cls in (("vessel", VesselConfig), ("sensor", SensorConfig),
+                          ("traffic", TrafficConfig), ("reward", RewardConfig)):
+            if not isinstance(getattr(self, name), cls):
+                raise ConfigError(f"{own}.{name} must be a {cls.__name__} (or a mapping of its "
+                                  f"fields), got {getattr(self, name)!r}")
+        substeps = self.step_dt / self.vessel.sim_dt
+        if substeps > MAX_SUBSTEPS:
+            raise ConfigError(f"EnvConfig.step_dt / vessel.sim_dt must be <= {MAX_SUBSTEPS} "
+                              f"integrator steps per env step, got {self.step_dt:g} / "
+                              f"{self.vessel.sim_dt:g} = {substeps:g}")
+
+    def resolved(self, scenario_steps: int | None = None) -> EnvConfig:
+        """This config with the derived defaults filled in: ``cte_scale`` = sensor range and
+        ``max_episode_steps`` = ``scenario_steps`` (or :data:`DEFAULT_MAX_EPISODE_STEPS`)."""
+        fill: dict[str, Any] = {}
+        if self.cte_scale is None:
+            fill["cte_scale"] = self.sensor.range
+        if self.max_episode_steps is None:
+            fill["max_episode_steps"] = int(scenario_steps or DEFAULT_MAX_EPISODE_STEPS)
+        return dataclasses.replace(self, **fill) if fill else self
 
 
-def _resolve_scenario(scenario, cfg: EnvConfig, options: dict):
-    """A scenario object from a registered name, an import path ``"pkg.mod:Class"`` or an object."""
-    if not isinstance(scenario, str):
-        return scenario
-    if ":" in scenario:
-        module, _, attr = scenario.partition(":")
-        cls = getattr(importlib.import_module(module), attr)
-    elif scenario in SCENARIOS:
-        cls = SCENARIOS[scenario]
-    else:
-        raise ValueError(f"unknown scenario {scenario!r}; valid: {sorted(SCENARIOS)} or "
-                         f"'package.module:Class'")
-    return cls(cfg, **options)
+def _env_config(config, overrides) -> EnvConfig:
+    if config is None:
+        config = EnvConfig()
+    elif isinstance(config, Mapping):
+        config = override(EnvConfig(), config)
+    elif not isinstance(config, EnvConfig):
+        raise ConfigError(f"config must be an EnvConfig or a mapping of its fields, got "
+                          f"{type(config).__name__}")
+    return override(config, overrides)
+
+
+def _option_keys(cls) -> str:
+    config_class = getattr(cls, "config_class", None)
+    if config_class is None:
+        return "see the scenario class"
+    return ", ".join(f.name for f in dataclasses.fields(config_class))
+
+
+def _merge_fixed(name: str, fixed: dict, options: Mapping) -> dict:
+    """The options a scenario name fixes plus the user's (which may repeat, not change them)."""
+    merged = dict(fixed)
+    for key, value in options.items():
+        if key in fixed and value != fixed[key]:
+            raise ConfigError(f"scenario {name!r} fixes {key}={fixed[key]!r}; got {key}="
+                              f"{value!r} (choose the scenario, or the env id, of that {key})")
+        merged[key] = value
+    return merged
 
 
 class ColavEnv(gym.Env):
@@ -131,12 +209,42 @@ class ColavEnv(gym.Env):
                  config: EnvConfig | dict | None = None, render_mode: str | None = None,
                  reward_options: dict | None = None, scenario_options: dict | None = None,
                  **overrides: Any):
-        if isinstance(config, dict):
-            config = override(EnvConfig(), config)
-        cfg = override(config or EnvConfig(), overrides)
+        cfg = _env_config(config, overrides)
+        options = dict(scenario_options or {})
+        if isinstance(scenario, str):
+            cls, fixed = scenario_class(scenario)
+            options = _merge_fixed(scenario, fixed, options)
+            if getattr(cls, "config_class", None) is TrafficConfig:
+                # The training sea's typed config is EnvConfig.traffic: options go there.
+                cfg = dataclasses.replace(cfg, traffic=override(cfg.traffic, options))
+                options = {}
+        else:
+            cls = type(scenario)
+            if options:
+                raise ConfigError("scenario_options need a scenario name or class path, not a "
+                                  "scenario object (configure the object itself)")
+        if getattr(cls, "uses_traffic", True) is False and cfg.traffic != TrafficConfig():
+            raise ConfigError(f"EnvConfig.traffic (the training-sea layout) is read only by the "
+                              f"moving_obstacles and curriculum scenarios; scenario "
+                              f"{scenario if isinstance(scenario, str) else cls.__name__!r} "
+                              f"ignores it. Set its options with scenario_options instead "
+                              f"(valid keys: {_option_keys(cls)})")
+        cfg = cfg.resolved(getattr(cls, "max_episode_steps", None))
+        reward_options = dict(reward_options or {})
+        if "config" in reward_options:  # the shared reward constants live in EnvConfig.reward
+            value = reward_options.pop("config")
+            if isinstance(value, RewardConfig):
+                value = to_dict(value)
+            cfg = dataclasses.replace(cfg, reward=override(cfg.reward, value))
+        if isinstance(reward, RewardDesign):
+            if reward_options:
+                raise ConfigError("reward_options need a reward design name, not a design "
+                                  "object")
+            cfg = dataclasses.replace(cfg, reward=reward.config)
         self.config = cfg
-        self.scenario = _resolve_scenario(scenario, cfg, scenario_options or {})
-        self.reward_fn = make_reward(reward, config=cfg.reward, **(reward_options or {}))
+        self.scenario = cls(cfg, **options) if isinstance(scenario, str) else scenario
+        self._scenario_ref = scenario if isinstance(scenario, str) else None
+        self.reward_fn = make_reward(reward, config=cfg.reward, **reward_options)
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"render_mode {render_mode!r} not supported")
         self.render_mode = render_mode
@@ -159,6 +267,7 @@ class ColavEnv(gym.Env):
         self.action_space = gym.spaces.Box(-1.0, 1.0, (2,), dtype=np.float32)
         self._low, self._high = low.astype(np.float64), high.astype(np.float64)
         self.world = None
+        self._ended: str | None = None
         self._renderer = None
         self._last_info: dict = {}
         self._prev_info: dict = {}
@@ -168,6 +277,7 @@ class ColavEnv(gym.Env):
         super().reset(seed=seed)
         self.world = self.scenario.build(self.np_random, self.config)
         self.steps = 0
+        self._ended = None
         w = self.world
         self.nav = navigate(w.path, w.own.x, w.own.y, w.own.psi, None, self.config.lookahead)
         self._sense()
@@ -179,6 +289,9 @@ class ColavEnv(gym.Env):
     def step(self, action):
         if self.world is None:
             raise RuntimeError("call reset() before step()")
+        if self._ended is not None:
+            raise RuntimeError(f"the episode has ended ({self._ended} after {self.steps} "
+                               f"steps); call reset() before step()")
         a = np.asarray(action, dtype=np.float64)
         if a.shape != (2,):
             raise ValueError(f"action must have shape (2,), got {a.shape}")
@@ -201,8 +314,44 @@ class ColavEnv(gym.Env):
         self.last_terms = terms
         reached = self._reached_goal()
         terminated = bool(collision or reached)
+        truncated = self.steps >= cfg.max_episode_steps
+        if terminated or truncated:
+            self._ended = "terminated" if terminated else "truncated"
         return self._render_hook((self._observation(terms.lam), float(terms.total), terminated,
-                                  False, self._info(collision, terms, reached)))
+                                  truncated, self._info(collision, terms, reached)))
+
+    # -- configuration --------------------------------------------------------------------------
+    def config_dict(self) -> dict[str, Any]:
+        """The complete, resolved configuration as a JSON-able dict; :func:`make_from_config`
+        rebuilds the same env from it (the same episodes for the same seeds and actions).
+
+        Keys: ``env_id`` (the registered id, or None for a directly built env), ``scenario``
+        (name or ``"module:Class"``), ``scenario_options`` (the scenario's typed config; for
+        the training sea it is ``config["traffic"]``), ``reward`` (design name),
+        ``reward_options`` (the design's configs, the COLREG term's included: None when off)
+        and ``config`` (:class:`EnvConfig`, resolved). ``render_mode`` is not part of it.
+        """
+        sc = self.scenario
+        if self._scenario_ref is not None and ":" not in self._scenario_ref:
+            name = self._scenario_ref
+        else:
+            name = f"{type(sc).__module__}:{type(sc).__qualname__}"
+        sc_cfg = getattr(sc, "config", None)
+        if getattr(type(sc), "config_class", None) is TrafficConfig:
+            sc_opts = {}
+        elif dataclasses.is_dataclass(sc_cfg):
+            sc_opts = to_dict(sc_cfg)
+        else:
+            raise ConfigError(f"scenario {type(sc).__name__} has no typed config (a dataclass "
+                              f"'config' attribute); its options cannot be dumped")
+        return {
+            "env_id": self.spec.id if self.spec is not None else None,
+            "scenario": name,
+            "scenario_options": sc_opts,
+            "reward": _reward_name(self.reward_fn),
+            "reward_options": _reward_options(self.reward_fn),
+            "config": to_dict(self.config),
+        }
 
     # -- rendering (colav.rendering reads snapshots only; pygame is imported lazily) -----------
     def snapshot(self):
@@ -311,3 +460,49 @@ class ColavEnv(gym.Env):
             "reward_terms": terms.as_dict(),
             "time": self.world.time,
         }
+
+
+def _reward_name(fn: RewardDesign) -> str:
+    name = getattr(fn, "name", None)
+    if REWARDS.get(name) is not type(fn):
+        raise ConfigError(f"reward design {type(fn).__name__} is not a registered design "
+                          f"({', '.join(REWARDS)}); it cannot be dumped by name")
+    return name
+
+
+def _reward_options(fn: RewardDesign) -> dict[str, Any]:
+    """The design's option configs (``config`` excepted: it is ``EnvConfig.reward``)."""
+    out: dict[str, Any] = {}
+    for key in getattr(type(fn), "options", ("config", "colreg")):
+        if key == "config":
+            continue
+        value = getattr(fn, key)
+        if key == "colreg":
+            value = None if value is None else value.cfg
+        out[key] = None if value is None else to_dict(value)
+    return out
+
+
+CONFIG_KEYS = ("env_id", "scenario", "scenario_options", "reward", "reward_options", "config")
+"""Keys of :meth:`ColavEnv.config_dict`."""
+
+
+def make_from_config(d: Mapping[str, Any], render_mode: str | None = None) -> gym.Env:
+    """The env described by ``d`` (a :meth:`ColavEnv.config_dict`, e.g. read back from a run's
+    ``config.json``). With an ``env_id`` it is made by ``gym.make`` (the registered wrappers
+    and spec), else it is a bare :class:`ColavEnv`. Unknown keys raise
+    :class:`~colav.config.ConfigError`."""
+    unknown = [k for k in d if k not in CONFIG_KEYS]
+    if unknown:
+        raise ConfigError(f"unknown env config keys {unknown}; valid keys: "
+                          f"{', '.join(CONFIG_KEYS)}")
+    kwargs = {"scenario": d.get("scenario", "moving_obstacles"),
+              "scenario_options": dict(d.get("scenario_options") or {}),
+              "reward": d.get("reward", "qualitative"),
+              "reward_options": {k: v for k, v in (d.get("reward_options") or {}).items()
+                                 if v is not None},
+              "config": dict(d.get("config") or {}), "render_mode": render_mode}
+    env_id = d.get("env_id")
+    if env_id:
+        return gym.make(env_id, **kwargs)
+    return ColavEnv(**kwargs)

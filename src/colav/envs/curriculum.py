@@ -27,11 +27,13 @@ distribution is judged on ``colav/MovingObstacles-v0`` and the COLREG suite on i
 
 from __future__ import annotations
 
-import math
+from collections.abc import Mapping
+from dataclasses import dataclass, field
 
 import numpy as np
 
-from colav.envs.encounters import SPECS, EncounterScenario
+from colav.config import ConfigError, check_interval, check_range, override
+from colav.envs.encounters import MIN_START_RANGE, SPECS, EncounterScenario
 from colav.envs.scenarios import MovingObstaclesScenario
 
 DEFAULT_WEIGHTS = {"moving_obstacles": 0.35, "head_on": 0.15, "crossing_starboard": 0.25,
@@ -44,37 +46,77 @@ both crossings at 0 % after 2.5 M. The overtaking cases are left out: both sessi
 already pass them."""
 
 
+@dataclass(frozen=True)
+class CurriculumConfig:
+    """Options of :class:`CurriculumScenario` (the env's ``scenario_options``)."""
+
+    weights: dict[str, float] = field(default_factory=lambda: dict(DEFAULT_WEIGHTS))
+    """Episode probability of each component [-] ({name: weight}, normalised; names
+    ``moving_obstacles`` or a :data:`~colav.envs.encounters.SPECS` encounter). The components
+    are drawn in the canonical order (``moving_obstacles``, then the SPECS order) whatever the
+    order of the mapping, so a config read back from sorted JSON draws the same episodes.
+    Source: :data:`DEFAULT_WEIGHTS`."""
+    variation: float = 15.0
+    """Half-width of the uniform bearing and course variation of an encounter [deg]. Source:
+    colav choice, 3x the COLREG suite's 5 deg."""
+    speed_variation: float = 0.2
+    """Half-width of the uniform relative TS speed variation of an encounter [-]. Source: colav
+    choice."""
+    start_range: tuple[float, float] = (MIN_START_RANGE, MIN_START_RANGE + 1000.0)
+    """Uniform range of an encounter's start range [m], low >= MIN_START_RANGE (the sensor
+    range). Source: colav choice (1500-2500 m)."""
+
+    def __post_init__(self):
+        own = "CurriculumConfig"
+        valid = COMPONENTS
+        w = self.weights
+        if not isinstance(w, Mapping):
+            raise ConfigError(f"{own}.weights must be a mapping {{component: weight}}, got {w!r}")
+        bad = [k for k in w if k not in valid]
+        if bad:
+            raise ConfigError(f"{own}.weights: unknown curriculum components {bad}; valid: "
+                              f"{', '.join(valid)}")
+        for k, v in w.items():
+            check_range(own, f"weights[{k!r}]", v, 0.0)
+        if not w or sum(float(v) for v in w.values()) <= 0:
+            raise ConfigError(f"{own}.weights must be non-negative with a positive sum, "
+                              f"got {dict(w)!r}")
+        object.__setattr__(self, "weights", {k: w[k] for k in valid if k in w})
+        check_range(own, "variation", self.variation, 0.0, 180.0, unit="deg")
+        check_range(own, "speed_variation", self.speed_variation, 0.0, 1.0, high_open=True)
+        check_interval(own, "start_range", self.start_range, MIN_START_RANGE, 1e5, unit="m")
+
+
+COMPONENTS = ("moving_obstacles", *SPECS)
+"""Valid curriculum components in their canonical (drawing) order."""
+
+
 class CurriculumScenario:
     """Mixture of the training sea and randomised encounters (see the module docstring).
 
-    Options (the env's ``scenario_options``): ``weights`` ({component: probability}, normalised;
-    unknown names raise an error listing the valid ones), ``variation`` [deg],
-    ``speed_variation`` [-], ``start_range`` ((low, high) [m], low >= 1500).
+    Options (the env's ``scenario_options``, strict): the fields of :class:`CurriculumConfig`,
+    ``weights`` ({component: probability}, normalised; unknown names raise an error listing
+    the valid ones), ``variation`` [deg], ``speed_variation`` [-], ``start_range`` ((low, high)
+    [m], low >= 1500). The training-sea component reads ``EnvConfig.traffic``.
     """
 
     synthetic_traffic = True
     map_name = None
     name = "curriculum"
+    config_class = CurriculumConfig
+    uses_traffic = True
+    max_episode_steps = 2000
+    """Default step limit [-]: the training sea's."""
 
-    def __init__(self, env_config=None, weights: dict | None = None, variation: float = 15.0,
-                 speed_variation: float = 0.2, start_range=(1500.0, 2500.0)):
-        w = dict(DEFAULT_WEIGHTS if weights is None else weights)
-        valid = ["moving_obstacles", *SPECS]
-        bad = sorted(set(w) - set(valid))
-        if bad:
-            raise ValueError(f"unknown curriculum components {bad}; valid: {', '.join(valid)}")
-        p = np.array([float(w[k]) for k in w])
-        if p.size == 0 or not np.all(np.isfinite(p)) or np.any(p < 0) or p.sum() <= 0:
-            raise ValueError("curriculum weights must be non-negative with a positive sum")
-        if not (math.isfinite(variation) and variation >= 0 and speed_variation >= 0):
-            raise ValueError("variation and speed_variation must be non-negative")
-        lo, hi = (float(v) for v in start_range)
-        if not 1500.0 <= lo <= hi:
-            raise ValueError("start_range must be (low, high) with 1500 <= low <= high [m]")
+    def __init__(self, env_config=None, **options):
+        cfg = override(CurriculumConfig(), options)
+        self.config = cfg
+        w = cfg.weights
         self.components = list(w)
+        p = np.array([float(w[k]) for k in w])
         self.p = p / p.sum()
-        self.variation, self.speed_variation = float(variation), float(speed_variation)
-        self.start_range = (lo, hi)
+        self.variation, self.speed_variation = float(cfg.variation), float(cfg.speed_variation)
+        self.start_range = tuple(float(v) for v in cfg.start_range)
         self.sea = MovingObstaclesScenario(env_config)
         self.last_params: dict = {}
 

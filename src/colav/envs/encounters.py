@@ -44,20 +44,24 @@ crossing from starboard -30/90 and from port 50/-70; in colav's clockwise conven
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from colav.colregs import encounters as enc
 from colav.colregs.cpa import cpa, straight_line_clearance
 from colav.colregs.presets import get_preset
+from colav.config import ConfigError, check_bool, check_choice, check_range, override
 from colav.dynamics.cybership2 import VesselModel, VesselState
+from colav.sensing.rangefinder import SENSOR_RANGE
 from colav.world.obstacles import TargetShips
 from colav.world.path import Path
 from colav.world.world import World
 
-MIN_START_RANGE = 1500.0
-"""The TS starts at least this far from the OS [m] (issue 5)."""
+MIN_START_RANGE = SENSOR_RANGE
+"""The TS starts at least this far from the OS [m]: the default sensor range
+(:data:`colav.sensing.rangefinder.SENSOR_RANGE`), so that the agent first sees the TS at the
+same range in every encounter."""
 
 
 @dataclass(frozen=True)
@@ -73,9 +77,10 @@ class EncounterSpec:
     """TS course relative to the OS path, + clockwise [deg]."""
     ts_speed: float | None = None
     """TS speed [m/s]; ``None`` = derived from the collision-course geometry."""
-    start_range: float = 1500.0
-    """Initial centre distance [m] (>= 1500 m; the predecessor's 150 units). The TS hull is
-    then inside the 1.5 km sensor range from the first step."""
+    start_range: float = MIN_START_RANGE
+    """Initial centre distance [m] (>= MIN_START_RANGE = the 1500 m sensor range; the
+    predecessor's 150 units). The TS hull is then inside the sensor range from the first
+    step."""
     ts_length: float = 200.0
     """TS length [m]: large, as in the thesis (its 600 m x 300 m boxes were "for visual
     clarity"; 200 m is the largest training-traffic length)."""
@@ -160,7 +165,7 @@ class ReactiveTargetShips(TargetShips):
 
     def __init__(self, *args, preset=None, turn_deg: float = 30.0, turn_rate: float = 1.0,
                  act_range: float = 1200.0, safe_distance: float = 500.0,
-                 detect_range: float = 1500.0, close_quarters: float = 300.0, **kw):
+                 detect_range: float = SENSOR_RANGE, close_quarters: float = 300.0, **kw):
         self.world = None
         self.judge_preset = get_preset(preset)
         # Own-bridge detection at the 1.5 km sensor range and close quarters at 300 m (30 s at
@@ -227,57 +232,134 @@ class ReactiveTargetShips(TargetShips):
             self.velocity[k] = self.speed0[k] * np.array([math.cos(h_new), math.sin(h_new)])
 
 
+@dataclass(frozen=True)
+class EncounterConfig:
+    """Options of :class:`EncounterScenario` (the env's ``scenario_options``). Geometry fields
+    left None take the encounter's :class:`EncounterSpec` value; the scenario's ``config``
+    holds them resolved."""
+
+    encounter: str = "head_on"
+    """Encounter name, a key of :data:`SPECS` [-]. Source: thesis Table 4.1.1. Fixed by the
+    scenario names ``head_on``, ``crossing_starboard``, ... (and so by the env ids)."""
+    bearing: float | None = None
+    """Initial relative bearing of the TS, + starboard [deg]; None: the spec's. Source: thesis
+    Table 4.1.1 via :data:`SPECS`."""
+    course: float | None = None
+    """TS course relative to the path, + clockwise [deg]; None: the spec's. Source: thesis
+    Table 4.1.1 via :data:`SPECS`."""
+    ts_speed: float | None = None
+    """TS speed [m/s]; None: the spec's, which for a crossing TS is None = derived from the
+    collision-course geometry. Source: :data:`SPECS`."""
+    start_range: float | None = None
+    """Initial centre distance [m], at least :data:`MIN_START_RANGE`; None: the spec's.
+    Source: :data:`SPECS` (the sensor range)."""
+    ts_length: float | None = None
+    """TS length [m]; None: the spec's (200 m). Source: :data:`SPECS`."""
+    ts_beam: float | None = None
+    """TS beam [m]; None: the spec's (32 m). Source: :data:`SPECS`."""
+    after_meeting: float | None = None
+    """Path length beyond the meeting point [m]; None: the spec's (2000 m). Source:
+    :data:`SPECS`."""
+    bearing_variation: float | None = None
+    """Half-width of the uniform per-episode bearing variation [deg]; None: the spec's
+    ``variation`` (5 deg, 1 deg for overtaking/overtaken). Source: thesis §4.2.2."""
+    course_variation: float | None = None
+    """Half-width of the uniform per-episode course variation [deg]; None: as
+    ``bearing_variation``. Source: thesis §4.2.2."""
+    speed_variation: float = 0.0
+    """Half-width of the uniform relative TS speed variation [-], below 1. Source: colav
+    choice (0: the thesis keeps the speed)."""
+    path_angle: float = 0.0
+    """Rotation of the whole scene about the OS start [deg]. Source: colav choice (the
+    curriculum draws it uniformly)."""
+    mirror: bool = False
+    """Swap port and starboard (negate bearing and course) [-]. Source: colav choice."""
+    ts_behaviour: str = "none"
+    """TS behaviour [-]: "none" (constant velocity, the thesis assumption) or "colreg"
+    (:class:`ReactiveTargetShips`). Source: colav choice."""
+    own_speed: float | None = None
+    """Own-ship start speed U [m/s]; None: the vessel model's full-thrust top speed (10 m/s).
+    Source: colav choice (the TS is placed on a collision course for this speed)."""
+
+    def __post_init__(self):
+        own = "EncounterConfig"
+        check_choice(own, "encounter", self.encounter, SPECS)
+        check_range(own, "bearing", self.bearing, -180.0, 180.0, unit="deg", optional=True)
+        check_range(own, "course", self.course, -180.0, 180.0, unit="deg", optional=True)
+        check_range(own, "ts_speed", self.ts_speed, 0.0, 50.0, low_open=True, unit="m/s",
+                    optional=True)
+        check_range(own, "start_range", self.start_range, MIN_START_RANGE, 1e5, unit="m",
+                    optional=True)
+        for name in ("ts_length", "ts_beam", "after_meeting"):
+            check_range(own, name, getattr(self, name), 0.0, 1e5, low_open=True, unit="m",
+                        optional=True)
+        for name in ("bearing_variation", "course_variation"):
+            check_range(own, name, getattr(self, name), 0.0, 180.0, unit="deg", optional=True)
+        check_range(own, "speed_variation", self.speed_variation, 0.0, 1.0, high_open=True)
+        check_range(own, "path_angle", self.path_angle, -360.0, 360.0, unit="deg")
+        check_bool(own, "mirror", self.mirror)
+        check_choice(own, "ts_behaviour", self.ts_behaviour, ("none", "colreg"))
+        check_range(own, "own_speed", self.own_speed, 0.0, 50.0, low_open=True, unit="m/s",
+                    optional=True)
+
+    def resolved(self) -> EncounterConfig:
+        """This config with every None geometry field replaced by its spec value (own_speed
+        stays None when it follows the vessel model)."""
+        sp = SPECS[self.encounter]
+        fill = {f: getattr(sp, f) for f in _SPEC_FIELDS if getattr(self, f) is None}
+        for f in ("bearing_variation", "course_variation"):
+            if getattr(self, f) is None:
+                fill[f] = sp.variation
+        return replace(self, **fill)
+
+
+_SPEC_FIELDS = ("bearing", "course", "ts_speed", "start_range", "ts_length", "ts_beam",
+                "after_meeting")
+"""EncounterConfig fields that override the :class:`EncounterSpec`."""
+
+
 class EncounterScenario:
     """Single-target-ship COLREG encounter (``EncounterScenario(env_config, encounter=...)``).
 
-    Options (all via the env's ``scenario_options``): ``encounter`` (a :data:`SPECS` name),
-    ``bearing_variation`` / ``course_variation`` [deg] (default: the spec's ``variation``, 5 deg;
-    1 deg for overtaking/overtaken), ``speed_variation``
-    (relative, default 0), ``path_angle`` [deg] (rotates the whole scene about the OS start),
-    ``mirror`` (swap port and starboard), ``ts_behaviour`` (``"none"``: constant velocity, the
-    thesis assumption; ``"colreg"``: :class:`ReactiveTargetShips`), ``own_speed`` [m/s] (None =
-    full-thrust top speed), and spec overrides ``start_range``, ``ts_length``, ``ts_beam``,
-    ``ts_speed``, ``after_meeting``.
+    Options (all via the env's ``scenario_options``, strict): the fields of
+    :class:`EncounterConfig` -- ``encounter`` (a :data:`SPECS` name), the geometry
+    ``bearing``, ``course``, ``ts_speed``, ``start_range``, ``ts_length``, ``ts_beam``,
+    ``after_meeting`` (default: the spec's), ``bearing_variation`` / ``course_variation``
+    [deg] (default: the spec's ``variation``, 5 deg; 1 deg for overtaking/overtaken),
+    ``speed_variation`` (relative, default 0), ``path_angle`` [deg] (rotates the whole scene
+    about the OS start), ``mirror`` (swap port and starboard), ``ts_behaviour`` (``"none"``:
+    constant velocity, the thesis assumption; ``"colreg"``: :class:`ReactiveTargetShips`),
+    ``own_speed`` [m/s] (None = full-thrust top speed). The own ship starts at speed U on the
+    path.
     """
 
     synthetic_traffic = True
     map_name = None
+    config_class = EncounterConfig
+    uses_traffic = False
+    max_episode_steps = 1500
+    """Default step limit [-]: 4-6 times the time to the meeting point (100-375 s)."""
 
-    def __init__(self, env_config=None, encounter: str = "head_on",
-                 bearing_variation: float | None = None, course_variation: float | None = None,
-                 speed_variation: float = 0.0,
-                 path_angle: float = 0.0, mirror: bool = False, ts_behaviour: str = "none",
-                 own_speed: float | None = None, spec: EncounterSpec | None = None,
-                 **spec_overrides):
-        if spec is None:
-            if encounter not in SPECS:
-                raise ValueError(f"unknown encounter {encounter!r}; valid: {sorted(SPECS)}")
-            spec = SPECS[encounter]
-        unknown = set(spec_overrides) - set(asdict(spec))
-        if unknown:
-            raise ValueError(f"unknown encounter options {sorted(unknown)}")
-        self.spec = replace(spec, **spec_overrides)
-        if self.spec.start_range < MIN_START_RANGE:
-            raise ValueError(f"start_range must be >= {MIN_START_RANGE} m")
-        if bearing_variation is None:
-            bearing_variation = self.spec.variation
-        if course_variation is None:
-            course_variation = self.spec.variation
-        if ts_behaviour not in ("none", "colreg"):
-            raise ValueError("ts_behaviour must be 'none' or 'colreg'")
-        for nm, val in (("bearing_variation", bearing_variation),
-                        ("course_variation", course_variation),
-                        ("speed_variation", speed_variation)):
-            if not (math.isfinite(val) and val >= 0):
-                raise ValueError(f"{nm} must be a non-negative number")
-        self.bearing_variation = float(bearing_variation)
-        self.course_variation = float(course_variation)
-        self.speed_variation = float(speed_variation)
-        self.path_angle, self.mirror = float(path_angle), bool(mirror)
-        self.ts_behaviour = ts_behaviour
-        self.own_speed = own_speed
+    def __init__(self, env_config=None, encounter: str | None = None, **options):
+        if encounter is not None:
+            options["encounter"] = encounter
+        cfg = override(EncounterConfig(), options).resolved()
+        self.config = cfg
+        self.spec = replace(SPECS[cfg.encounter], **{f: getattr(cfg, f) for f in _SPEC_FIELDS})
+        self.bearing_variation = float(cfg.bearing_variation)
+        self.course_variation = float(cfg.course_variation)
+        self.speed_variation = float(cfg.speed_variation)
+        self.path_angle, self.mirror = float(cfg.path_angle), bool(cfg.mirror)
+        self.ts_behaviour = cfg.ts_behaviour
+        self.own_speed = cfg.own_speed
         self.name = f"encounter_{self.spec.name}" + ("_mirrored" if self.mirror else "")
         self.last_params: dict = {}
+        if env_config is not None:  # an impossible geometry is an error now, not at reset
+            try:
+                meeting_geometry(self.spec.bearing, self.spec.course, self.spec.start_range,
+                                 self._own_speed(env_config), self.spec.ts_speed)
+            except ValueError as e:
+                raise ConfigError(f"EncounterConfig: {e}") from None
 
     def _own_speed(self, cfg) -> float:
         if self.own_speed is not None:

@@ -2,17 +2,33 @@
 
 Protocol: a scenario class is constructed as ``Scenario(env_config, **options)`` (``options``
 come from the env's ``scenario_options`` argument) and has a ``name`` and a ``build`` method.
+The built-in scenarios also have
+
+* ``config_class``: the frozen dataclass of their options (every field documented with unit and
+  source) and ``config``, the resolved instance. Options are strict: a misspelt key is a
+  :class:`~colav.config.ConfigError` that lists the valid keys, and every value is range
+  checked;
+* ``max_episode_steps``: the default step limit of their episodes (the env's
+  ``EnvConfig.max_episode_steps`` when that is None);
+* ``uses_traffic``: whether they read ``EnvConfig.traffic`` (the training-sea layout). The env
+  rejects a non-default ``traffic`` for a scenario that does not.
+
 Optional attributes read by the evaluation tools: ``map_name`` (shipped coast region or None)
 and ``synthetic_traffic`` (True when the traffic is modelled, not real AIS).
+
+:data:`SCENARIOS` names every built-in scenario. A name fixes some options (an encounter name
+fixes ``encounter``); the env's ``scenario_options`` add to them, never replace them.
 """
 
 from __future__ import annotations
 
+import importlib
 import math
 from dataclasses import dataclass
 
 import numpy as np
 
+from colav.config import ConfigError, check_interval, check_range, override
 from colav.dynamics.cybership2 import VesselState
 from colav.world.obstacles import StaticCircles, TargetShips
 from colav.world.path import random_training_path
@@ -32,7 +48,8 @@ class TrafficConfig:
     """Number of static circular obstacles [-]. Source: issue 1 / predecessor (10-11)."""
     static_lateral_std: float = 250.0
     """Std of the static obstacles' offset from the path [m]. Source: predecessor sigma 25 units
-    applied to static obstacles in the author's fork scale; chosen so obstacles are near the path."""
+    applied to static obstacles in the author's fork scale; chosen so obstacles are near the
+    path."""
     static_radius: tuple[float, float] = (50.0, 250.0)
     """Uniform range of static-obstacle radii [m]. Source: colav choice (predecessor 150-390 m)."""
     n_moving: int = 17
@@ -55,6 +72,33 @@ class TrafficConfig:
     start_heading_spread: float = math.pi
     """Initial heading is path angle + U(-a, a) [rad]. Source: predecessor (fully random)."""
 
+    def __post_init__(self):
+        own = "TrafficConfig"
+        check_range(own, "path_length", self.path_length, 0.0, 1e6, low_open=True, unit="m")
+        check_range(own, "path_lateral_std", self.path_lateral_std, 0.0, 1.0)
+        check_range(own, "n_static", self.n_static, 0, MAX_OBJECTS, integer=True)
+        check_range(own, "static_lateral_std", self.static_lateral_std, 0.0, unit="m")
+        check_interval(own, "static_radius", self.static_radius, 0.0, low_open=True, unit="m")
+        check_range(own, "n_moving", self.n_moving, 0, MAX_OBJECTS, integer=True)
+        check_interval(own, "ts_speed", self.ts_speed, 0.0, 50.0, low_open=True, unit="m/s")
+        check_interval(own, "ts_length", self.ts_length, 0.0, low_open=True, unit="m")
+        check_interval(own, "ts_beam_ratio", self.ts_beam_ratio, 0.0, 1.0, low_open=True)
+        check_range(own, "ts_meeting_std", self.ts_meeting_std, 0.0, unit="m")
+        check_range(own, "own_nominal_speed", self.own_nominal_speed, 0.0, 50.0, low_open=True,
+                    unit="m/s")
+        check_range(own, "ts_min_start_distance", self.ts_min_start_distance, 0.0, unit="m")
+        check_range(own, "start_offset", self.start_offset, 0.0, unit="m")
+        check_range(own, "start_heading_spread", self.start_heading_spread, 0.0, math.pi,
+                    unit="rad")
+
+
+MAX_OBJECTS = 1000
+"""Largest number of static obstacles or target ships a scenario may ask for [-] (a guard
+against typos: 17 ships take ~1 ms per step, 1000 about 50 ms)."""
+MAX_PLACEMENT_TRIES = 100_000
+"""Rejection sampling of obstacle and ship positions gives up after this many draws with an
+error naming the fields to relax, instead of hanging (the defaults need a few dozen)."""
+
 
 class MovingObstaclesScenario:
     """Training distribution: random path, static circles and constant-velocity target ships.
@@ -67,10 +111,23 @@ class MovingObstaclesScenario:
     """
 
     name = "moving_obstacles"
+    config_class = TrafficConfig
+    """Its typed config is ``EnvConfig.traffic``: the env merges this scenario's
+    ``scenario_options`` (TrafficConfig keys) into it."""
+    uses_traffic = True
+    max_episode_steps = 2000
+    """Default step limit [-]: 2.5x the nominal time of an 8 km path at 10 m/s."""
+    synthetic_traffic = True
+    map_name = None
 
-    def __init__(self, env_config=None, traffic: TrafficConfig | None = None):
-        self.traffic = traffic or (env_config.traffic if env_config is not None
-                                   else TrafficConfig())
+    def __init__(self, env_config=None, **options):
+        base = env_config.traffic if env_config is not None else TrafficConfig()
+        self.config = override(base, options)
+
+    @property
+    def traffic(self) -> TrafficConfig:
+        """The layout in use (= ``config``)."""
+        return self.config
 
     def build(self, rng: np.random.Generator, cfg) -> World:
         tc = self.traffic
@@ -84,7 +141,10 @@ class MovingObstaclesScenario:
         ex, ey = path.end
 
         centers, radii = [], []
+        tries = 0
         while len(radii) < tc.n_static:
+            tries = _count_try(tries, "static obstacles", "n_static, static_radius, "
+                               "static_lateral_std or path_length")
             s = rng.uniform(0.1, 0.9) * path.length
             off = rng.normal(0.0, tc.static_lateral_std)
             r = rng.uniform(*tc.static_radius)
@@ -96,7 +156,10 @@ class MovingObstaclesScenario:
                 radii.append(r)
 
         pos, course, speed, length, beam = [], [], [], [], []
+        tries = 0
         while len(pos) < tc.n_moving:
+            tries = _count_try(tries, "target ships", "n_moving, ts_min_start_distance or "
+                               "ts_meeting_std")
             s_m = rng.uniform(0.15, 0.95) * path.length
             off = rng.normal(0.0, tc.ts_meeting_std)
             chi = rng.uniform(-math.pi, math.pi)
@@ -122,4 +185,36 @@ class MovingObstaclesScenario:
                      ships=ships)
 
 
-SCENARIOS = {"moving_obstacles": MovingObstaclesScenario}
+def _count_try(tries: int, what: str, fields: str) -> int:
+    if tries >= MAX_PLACEMENT_TRIES:
+        raise ConfigError(f"could not place the {what} in {MAX_PLACEMENT_TRIES} draws: relax "
+                          f"TrafficConfig.{fields}")
+    return tries + 1
+
+
+_ENCOUNTERS = ("head_on", "crossing_starboard", "crossing_port", "overtaking", "overtaken")
+SCENARIOS: dict[str, tuple[str, dict]] = {
+    "moving_obstacles": ("colav.envs.scenarios:MovingObstaclesScenario", {}),
+    "curriculum": ("colav.envs.curriculum:CurriculumScenario", {}),
+    **{enc: ("colav.envs.encounters:EncounterScenario", {"encounter": enc})
+       for enc in _ENCOUNTERS},
+    "trondheim": ("colav.envs.coastal:TrondheimScenario", {}),
+    "orland_agdenes": ("colav.envs.coastal:OrlandAgdenesScenario", {}),
+    "froan": ("colav.envs.coastal:FroanScenario", {}),
+    "goteborg_replay": ("colav.envs.coastal:GoteborgReplayScenario", {}),
+}
+"""Built-in scenario names: (class as ``"module:Class"``, options the name fixes)."""
+
+
+def scenario_class(scenario: str) -> tuple[type, dict]:
+    """``(class, fixed options)`` of a :data:`SCENARIOS` name or a ``"package.module:Class"``
+    path (no fixed options); :class:`~colav.config.ConfigError` for an unknown name."""
+    if scenario in SCENARIOS:
+        path, fixed = SCENARIOS[scenario]
+    elif ":" in scenario:
+        path, fixed = scenario, {}
+    else:
+        raise ConfigError(f"unknown scenario {scenario!r}; valid: {', '.join(SCENARIOS)} or "
+                          f"'package.module:Class'")
+    module, _, attr = path.partition(":")
+    return getattr(importlib.import_module(module), attr), dict(fixed)
