@@ -155,3 +155,22 @@ def test_wrapper_compliance_is_the_judges_not_the_thesis_criterion():
     assert [v["thesis_pass"] for v in c["verdicts"]] == [True]
     assert c["compliance"] == 0.0 and c["thesis_pass"] == 1.0
     assert c["min_score"] == min(v["colreg_score"] for v in c["verdicts"])
+
+
+def test_colreg_reward_term_reaches_the_monitor_columns():
+    """The COLREG passing-side term is summed into the final info (``r_colreg``), which SB3's
+    Monitor writes to the CSV: it used to be left out of the monitor's term list."""
+    import gymnasium as gym
+    import numpy as np
+
+    assert "r_colreg" in EPISODE_KEYS and "colreg" in TERM_NAMES
+    env = EpisodeStats(gym.make("colav/HeadOn-v0", reward_options={"colreg": {"weight": 2.0}}))
+    env.reset(seed=0)
+    total, info = 0.0, {}
+    for _ in range(400):         # hold course at full thrust: a starboard-to-starboard risk
+        _, _, term, trunc, info = env.step(np.array([1.0, 0.0], np.float32))
+        total += info["reward_terms"]["colreg"]
+        if term or trunc:
+            break
+    assert total < 0.0
+    assert math.isclose(info["r_colreg"], total, rel_tol=1e-9, abs_tol=1e-12)

@@ -12,7 +12,8 @@ key                         meaning
 ``progress``                final path progress in [0, 1]
 ``mean_abs_cte``            mean absolute cross-track error over the episode [m]
 ``min_obstacle_distance``   smallest own-ship-centre to obstacle distance [m]
-``r_<term>``                episode sum of each reward term (path, static, ...)
+``r_<term>``                episode sum of each reward term (path, static, dynamic,
+                            existence, collision, colreg: ``rewards.base.TERM_NAMES``)
 ==========================  =====================================================
 """
 
@@ -22,7 +23,7 @@ import math
 
 import gymnasium as gym
 
-TERM_NAMES = ("path", "static", "dynamic", "existence", "collision")
+from colav.rewards.base import TERM_NAMES
 EPISODE_KEYS = ("collision", "reached_goal", "progress", "mean_abs_cte",
                 "min_obstacle_distance") + tuple(f"r_{t}" for t in TERM_NAMES)
 

@@ -72,6 +72,11 @@ class RewardTerms(NamedTuple):
         return self._asdict()
 
 
+TERM_NAMES = tuple(k for k in RewardTerms._fields if k not in ("lam", "total"))
+"""The named reward terms whose episode sums the monitor logs (``r_<term>``): every field of
+:class:`RewardTerms` but the weight ``lam`` and the ``total``."""
+
+
 class Transition(NamedTuple):
     """Everything a reward may look at for one step (read-only)."""
 
