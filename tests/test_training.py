@@ -217,14 +217,14 @@ def test_two_stage_training_is_shipped_with_its_history(tiny, tmp_path, monkeypa
 
     monkeypatch.setattr(ship_mod, "AGENT_DIR", tmp_path / "agents")
     run1 = train(cfg_for(tiny, seed=1), tmp_path / "run1")
-    out1 = ship_mod.ship(run1, "a")
+    out1 = ship_mod.ship(run1, "a", to=tmp_path / "agents")
     r1 = np.sort(load_episodes(out1)["r"])
     stage1_command = load_agent(str(out1)).meta["command"]
     run2 = train(cfg_for(tiny, seed=2, init_policy=str(out1), init_log_std=0.0),
                  tmp_path / "run2")
     r2 = load_episodes(run2)["r"]
     assert len(r2) > 0
-    out2 = ship_mod.ship(run2, "a")
+    out2 = ship_mod.ship(run2, "a", to=tmp_path / "agents")
     meta = json.loads((out2 / "agent.json").read_text())
     assert "--init-policy" in meta["command"] and "--init-log-std 0" in meta["command"]
     assert "--steps 512" in meta["command"]
@@ -267,7 +267,7 @@ def test_ship_a_checkpoint_of_a_stopped_run(tiny, tmp_path, monkeypatch, stopped
     ck = ckpts[0]
     steps = int(ck.stem.split("_")[1])
     assert steps < 512
-    out = ship_mod.ship(run, "b", model=str(ck))
+    out = ship_mod.ship(run, "b", model=str(ck), to=tmp_path / "agents")
     meta = json.loads((out / "agent.json").read_text())
     # The checkpoint at 256 steps is written at the last step of rollout 2 (2 envs x 64 steps),
     # before its update: the run that ends with these weights has 1 update, --steps 128.
@@ -306,12 +306,12 @@ def test_init_model_continues_actor_and_critic_and_ships_as_a_stage(tiny, tmp_pa
     warm_start_model(fresh, str(run1 / "final_model.zip"))
     got = fresh.policy.state_dict()
     assert all(np.array_equal(got[k].numpy(), src[k].numpy()) for k in src)
-    out1 = ship_mod.ship(run1, "a")
+    out1 = ship_mod.ship(run1, "a", to=tmp_path / "agents")
     run2 = train(cfg_for(tiny, seed=2, init_model=str(run1 / "final_model.zip")),
                  tmp_path / "run2")
     assert json.loads((run2 / "config.json").read_text())["train"]["init_model"] \
         == str(run1 / "final_model.zip")
-    out2 = ship_mod.ship(run2, "a", previous=str(out1))
+    out2 = ship_mod.ship(run2, "a", previous=str(out1), to=tmp_path / "agents")
     meta = json.loads((out2 / "agent.json").read_text())
     assert "--init-model runs/a/final_model.zip" in meta["command"]
     assert "--out runs/a-stage2 " in meta["command"]
@@ -521,3 +521,14 @@ def test_env_rebuilt_from_config_json_gives_the_same_episode(tiny, tmp_path):
         if s1[2] or s1[3]:
             break
     assert colreg > 0  # the COLREG term took part in the episode
+
+
+def test_ship_writes_only_where_the_user_says(monkeypatch, capsys):
+    """``python -m colav.training.ship`` needs ``--to DIR``: it used to write into the
+    installed package."""
+    import colav.training.ship as ship_mod
+
+    monkeypatch.setattr("sys.argv", ["ship", "runs/x", "name"])
+    with pytest.raises(SystemExit) as e:
+        ship_mod.main()
+    assert e.value.code == 2 and "--to" in capsys.readouterr().err

@@ -1,6 +1,9 @@
-"""Package a trained run as a shipped agent: ``python -m colav.training.ship RUN NAME [--model M]``.
+"""Package a trained run as an agent:
+``python -m colav.training.ship RUN NAME --to DIR [--model M]``.
 
-Writes ``src/colav/agents/files/NAME/``:
+Writes ``DIR/NAME/`` and nothing else (a maintainer ships an agent with
+``--to src/colav/agents/files`` in a colav checkout; nothing is written into an installed
+package unless the user names it):
 
 * ``policy.npz`` — actor weights for numpy inference (:class:`colav.agents.NumpyPolicy`);
 * ``agent.json`` — reward, the training command, the full run config, colav version, training
@@ -82,8 +85,9 @@ def _out_of(command: str) -> str | None:
 
 
 def ship(run_dir, name: str, model: str | None = None, results: str | None = None,
-         previous: str | None = None) -> Path:
-    """Export ``run_dir`` (its final model, or the checkpoint ``model``) as agent ``name``.
+         previous: str | None = None, *, to) -> Path:
+    """Export ``run_dir`` (its final model, or the checkpoint ``model``) as agent ``name`` into
+    the directory ``to`` (written: ``to/name/``).
 
     ``previous`` (a shipped agent name or directory) is the stage this run continued; it
     defaults to the run's ``init_policy``. A run warm-started with ``init_model`` names its
@@ -139,7 +143,7 @@ def ship(run_dir, name: str, model: str | None = None, results: str | None = Non
     }
     if results:
         meta["evaluation"] = json.loads(Path(results).read_text())
-    out = AGENT_DIR / name
+    out = Path(to) / name
     if stages:
         meta["previous_stages"] = [s["meta"] for s in stages]
     export_model(model_path, out, meta)
@@ -168,15 +172,18 @@ def ship(run_dir, name: str, model: str | None = None, results: str | None = Non
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("run_dir")
-    ap.add_argument("name")
+    ap.add_argument("run_dir", help="training run directory (colav train --out)")
+    ap.add_argument("name", help="agent name (the directory written is TO/NAME)")
+    ap.add_argument("--to", required=True, metavar="DIR",
+                    help="directory the agent is written into, e.g. src/colav/agents/files in a "
+                         "colav checkout (nothing is written anywhere else)")
     ap.add_argument("--model", help="model zip (default RUN/final_model.zip)")
     ap.add_argument("--results", help="JSON file with evaluation results to embed")
     ap.add_argument("--previous", metavar="AGENT",
                     help="shipped agent (name or directory) this run continued; needed for a "
                          "run warm-started with --init-model (default: the run's init_policy)")
     args = ap.parse_args()
-    print(ship(args.run_dir, args.name, args.model, args.results, args.previous))
+    print(ship(args.run_dir, args.name, args.model, args.results, args.previous, to=args.to))
 
 
 if __name__ == "__main__":
