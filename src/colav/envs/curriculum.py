@@ -1,6 +1,6 @@
 r"""Training mixture: the training sea plus randomised COLREG encounters (``colav/Curriculum-v0``).
 
-Why (issue 8). Agents trained on the thesis training distribution alone
+Why. Agents trained on the thesis training distribution alone
 (:class:`colav.envs.scenarios.MovingObstaclesScenario`, 17 target ships on random courses) meet
 clean single-ship head-on and crossing geometries rarely, and always among other ships. The
 5 M-step agents of session 1 avoided collisions there but picked the passing side almost at

@@ -37,15 +37,19 @@ from colav.world.world import World
 
 @dataclass(frozen=True)
 class TrafficConfig:
-    """Training-scenario layout (thesis §3.1 MovingObstacles; anchor §4.2)."""
+    """Training-scenario layout (thesis §3.1 MovingObstacles; gym-auv
+    ``gym_auv/envs/movingobstacles.py``)."""
 
     path_length: float = 8000.0
-    """Chord length of the random path [m]. Source: predecessor 800 units (anchor §2.2)."""
+    """Chord length of the random path [m]. Source: predecessor 800 units (gym-auv
+    ``gym_auv/objects/path.py``)."""
     path_lateral_std: float = 0.1
     """Std of interior-waypoint offsets as a fraction of the path length [-]. Source: colav
-    choice giving 1-4 gentle bends (predecessor: scalar diagonal offsets, anchor §2.2)."""
+    choice giving 1-4 gentle bends (predecessor: scalar diagonal offsets, gym-auv
+    ``gym_auv/objects/path.py``)."""
     n_static: int = 10
-    """Number of static circular obstacles [-]. Source: issue 1 / predecessor (10-11)."""
+    """Number of static circular obstacles [-]. Source: the predecessor's 10-11 (gym-auv
+    ``gym_auv/envs/movingobstacles.py``)."""
     static_lateral_std: float = 250.0
     """Std of the static obstacles' offset from the path [m]. Source: predecessor sigma 25 units
     applied to static obstacles in the author's fork scale; chosen so obstacles are near the
@@ -68,7 +72,8 @@ class TrafficConfig:
     ts_min_start_distance: float = 1000.0
     """Minimum initial distance of any target ship from the own ship [m]. Source: colav choice."""
     start_offset: float = 250.0
-    """Own-ship start is path start + U(-a, a)^2 [m]. Source: predecessor 25 units (anchor §4.2)."""
+    """Own-ship start is path start + U(-a, a)^2 [m]. Source: predecessor 25 units (gym-auv
+    ``gym_auv/envs/movingobstacles.py``)."""
     start_heading_spread: float = math.pi
     """Initial heading is path angle + U(-a, a) [rad]. Source: predecessor (fully random)."""
 

@@ -31,18 +31,22 @@ class RewardConfig:
     """U_max in the path term [m/s]. Source: thesis Table 3.3.2."""
     gamma_r: float = 1.0
     """Bias gamma_r of Eq. 3.4.3 [-]. Source: not stated in the thesis; the predecessor's code uses
-    (1 + ...)(1 + ...) - 1, i.e. gamma_r = 1 (anchor §5.1)."""
+    (1 + ...)(1 + ...) - 1, i.e. gamma_r = 1 (gym-auv ``gym_auv/objects/rewarder.py``,
+    github.com/EivMeyer/gym-auv)."""
     gamma_e: float = 0.005
     """Cross-track scaling gamma_eps [1/m]. Source: Table 3.4.1 prints 0.5 and the caption of
-    Fig. 3.4.1 0.05, both per 10 m simulator unit in the predecessor (0.05/unit = 0.005/m,
-    anchor §5.1, §5.5 item 6); 0.5 per metre would make the term vanish about 6 m off the path."""
+    Fig. 3.4.1 0.05, both per 10 m simulator unit in the predecessor (its ``gamma_y_e`` = 5 in
+    exp(-0.01 gamma_y_e |e|) with e in 10 m units: 0.05/unit = 0.005/m; gym-auv
+    ``gym_auv/objects/rewarder.py``); 0.5 per metre would make the term vanish about 6 m off
+    the path."""
     r_exists: float = -1.0
     """Living penalty r_exists [-]. Source: thesis §3.4.1, Table 3.4.1."""
     r_collision: float = -10000.0
     """Collision reward r_coll [-]. Source: thesis Table 3.4.1."""
     lam: float = 0.5
     """Fixed weighting lambda of Eq. 3.4.1 for designs without a prioritisation factor [-].
-    Source: issue 1 placeholder; predecessor's initial lambda (anchor §5.2)."""
+    Source: the predecessor's constant lambda 0.5 (gym-auv ``gym_auv/objects/rewarder.py``,
+    github.com/EivMeyer/gym-auv)."""
 
     def __post_init__(self):
         own = "RewardConfig"

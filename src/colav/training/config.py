@@ -20,7 +20,7 @@ class TrainConfig:
     """One training run. Written to ``config.json`` in the run directory."""
 
     env_id: str = "colav/MovingObstacles-v0"
-    """Registered env id [-]. Source: issue 3."""
+    """Registered env id [-]. Source: colav default, the thesis training env (§3.1)."""
     reward: str = "qualitative"
     """Reward design name ("qualitative", "risk", "path") [-]. Source: thesis §3.4/§3.5."""
     hyperparams: str = "thesis"
@@ -36,8 +36,8 @@ class TrainConfig:
     vec_env: str = "auto"
     """"grouped" (envs spread over one worker process per core), "subproc" (SB3, one process
     per env), "dummy" (in-process) or "auto" (grouped when more than one core) [-]. Source:
-    issue 3 asks for subprocess envs; "grouped" is the same with fewer processes
-    (benchmarks/train_throughput.py)."""
+    colav choice: subprocess envs as SB3 recommends for CPU-bound envs; "grouped" is the same
+    with fewer processes (benchmarks/train_throughput.py)."""
     checkpoint_freq: int = 50_000
     """Save a checkpoint every this many env steps (all envs together) [steps]. Source: colav
     choice: a SIGKILL loses at most this much training."""
