@@ -35,8 +35,8 @@ class RewardConfig:
     github.com/EivMeyer/gym-auv)."""
     gamma_e: float = 0.005
     """Cross-track scaling gamma_eps [1/m]. Source: Table 3.4.1 prints 0.5 and the caption of
-    Fig. 3.4.1 0.05, both per 10 m simulator unit in the predecessor (its ``gamma_y_e`` = 5 in
-    exp(-0.01 gamma_y_e |e|) with e in 10 m units: 0.05/unit = 0.005/m; gym-auv
+    Fig. 3.4.1 0.05, both per 10 m simulator unit in the predecessor (its ``gamma_y_e`` = 5
+    gives exp(-0.05 |e|) with e in 10 m units: 0.05/unit = 0.005/m; gym-auv
     ``gym_auv/objects/rewarder.py``); 0.5 per metre would make the term vanish about 6 m off
     the path."""
     r_exists: float = -1.0
