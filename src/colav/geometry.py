@@ -39,6 +39,33 @@ def velocity_over_ground(psi, u, v):
     return u * c - v * s, u * s + v * c
 
 
+NO_RELATIVE_MOTION = 1e-12
+"""Squared relative speed [m^2/s^2] at or below which two ships have no relative motion: their
+range never changes and the CPA is now."""
+
+
+def cpa(p, v):
+    """Closest point of approach: the one CPA of colav (the judge, the risk reward and the
+    scenarios use it; the risk reward's per-ship hot path inlines the same formulas).
+
+    ``p = p_TS - p_OS`` [m] and ``v = v_TS - v_OS`` [m/s] over ground, shape ``(..., 2)``
+    (north, east). Returns ``(tcpa, dcpa, speed)``: TCPA = -p.v / |v|^2 [s] (negative once the
+    ships have passed), the **signed** DCPA = (v_n p_e - v_e p_n) / |v| [m] (its magnitude is the
+    miss distance; thesis Eq. 2.2.12-2.2.13 in vector form) and the relative speed |v| [m/s].
+    With no relative motion (:data:`NO_RELATIVE_MOTION`): TCPA = 0 and DCPA = the range.
+    """
+    p = np.asarray(p, float)
+    w = np.asarray(v, float)
+    vr2 = w[..., 0] ** 2 + w[..., 1] ** 2
+    vr = np.sqrt(vr2)
+    still = vr2 <= NO_RELATIVE_MOTION
+    tcpa = np.where(still, 0.0, -(p[..., 0] * w[..., 0] + p[..., 1] * w[..., 1])
+                    / np.where(still, 1.0, vr2))
+    dcpa = np.where(still, np.hypot(p[..., 0], p[..., 1]),
+                    (w[..., 0] * p[..., 1] - w[..., 1] * p[..., 0]) / np.where(still, 1.0, vr))
+    return tcpa, dcpa, vr
+
+
 def heading_of(dx, dy):
     """Direction (rad, clockwise from north) of the vector (dx north, dy east)."""
     if isinstance(dx, float | int) and isinstance(dy, float | int):

@@ -6,8 +6,10 @@ Conventions: world x north, y east [m]; ``p = p_TS - p_OS`` and ``v = v_TS - v_O
 * ``DCPA = |p + v TCPA|``; with ``future=True`` the TCPA is clipped at 0 (a CPA in the past is
   the current range).
 
-This module is deliberately independent of :mod:`colav.rewards.risk`: the judge is a test
-oracle and must not share code with the training signal.
+The CPA itself is :func:`colav.geometry.cpa`, the one CPA of colav (the risk reward uses it
+too); this module adds the judge's conventions: unsigned DCPA, ``inf`` TCPA without relative
+motion, and the ``future`` clip. The judge stays a test oracle through its tests against
+brute-force sampling (tests/test_colregs_cpa.py), not through a second implementation.
 """
 
 from __future__ import annotations
@@ -17,7 +19,8 @@ import math
 import numpy as np
 import shapely
 
-from colav.geometry import ship_outline
+from colav.geometry import NO_RELATIVE_MOTION, ship_outline
+from colav.geometry import cpa as geometry_cpa
 
 _EPS_V2 = 1e-12
 
@@ -25,15 +28,15 @@ _EPS_V2 = 1e-12
 def cpa(p, v, future: bool = True):
     """``(tcpa, dcpa)`` of relative position(s) ``p`` and velocity(ies) ``v`` ``(..., 2)``."""
     p = np.asarray(p, float)
-    v = np.asarray(v, float)
-    vv = np.sum(v * v, axis=-1)
-    pv = np.sum(p * v, axis=-1)
-    moving = vv > _EPS_V2
-    tcpa = np.where(moving, -pv / np.where(moving, vv, 1.0), np.inf)
-    if future:
-        tcpa = np.maximum(tcpa, 0.0)
-    t_eval = np.where(np.isfinite(tcpa), tcpa, 0.0)
-    dcpa = np.linalg.norm(p + v * t_eval[..., None], axis=-1)
+    t_raw, d_signed, vr = geometry_cpa(p, v)
+    w = np.asarray(v, float)
+    moving = w[..., 0] ** 2 + w[..., 1] ** 2 > NO_RELATIVE_MOTION
+    tcpa = np.where(moving, t_raw, np.inf)
+    dcpa = np.abs(d_signed)
+    if future:  # a CPA in the past is the current range
+        past = t_raw < 0.0
+        tcpa = np.where(past, 0.0, tcpa)
+        dcpa = np.where(past & moving, np.hypot(p[..., 0], p[..., 1]), dcpa)
     if tcpa.ndim == 0:
         return float(tcpa), float(dcpa)
     return tcpa, dcpa

@@ -63,6 +63,8 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from colav.config import ConfigError
+from colav.geometry import NO_RELATIVE_MOTION
+from colav.geometry import cpa as geometry_cpa
 from colav.rewards.base import RewardConfig, RewardDesign, Transition, as_config
 from colav.rewards.qualitative import QualitativeConfig, ScanFeatures
 from colav.sensing.rangefinder import SENSOR_RANGE
@@ -169,15 +171,7 @@ def cpa(p_rel, v_rel):
     R sin(χ_R − χ_OS − θ_T − π) with χ_OS + θ_T the absolute bearing of the TS; |DCPA| is the
     miss distance. TCPA < 0 once the ships have passed. With v_R = 0: TCPA = 0, DCPA = R.
     """
-    p = np.asarray(p_rel, float)
-    w = np.asarray(v_rel, float)
-    vr2 = w[..., 0] ** 2 + w[..., 1] ** 2
-    vr = np.sqrt(vr2)
-    still = vr <= _TINY
-    tcpa = np.where(still, 0.0, -(p[..., 0] * w[..., 0] + p[..., 1] * w[..., 1])
-                    / np.where(still, 1.0, vr2))
-    dcpa = np.where(still, np.hypot(p[..., 0], p[..., 1]),
-                    (w[..., 0] * p[..., 1] - w[..., 1] * p[..., 0]) / np.where(still, 1.0, vr))
+    tcpa, dcpa, vr = geometry_cpa(p_rel, v_rel)
     return dcpa, tcpa, vr
 
 
@@ -369,9 +363,9 @@ class _ScalarCRI:
         r = math.hypot(px, py)
         vr2 = wn * wn + we * we
         vr = math.sqrt(vr2)
-        # CPA (Eq. 2.2.12-2.2.13) and u_TCPA (Eq. 3.5.5/3.5.7, corrected); same degenerate
-        # threshold as cpa()
-        if vr <= _TINY:
+        # CPA (Eq. 2.2.12-2.2.13, colav.geometry.cpa inlined) and u_TCPA (Eq. 3.5.5/3.5.7,
+        # corrected); the same no-relative-motion threshold as colav.geometry.cpa
+        if vr2 <= NO_RELATIVE_MOTION:
             dcpa, ut = r, 1.0
         else:
             tcpa = -(px * wn + py * we) / vr2
