@@ -63,7 +63,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from colav.config import ConfigError
-from colav.geometry import NO_RELATIVE_MOTION
+from colav.geometry import NO_RELATIVE_MOTION, velocity_over_ground
 from colav.geometry import cpa as geometry_cpa
 from colav.rewards.base import RewardConfig, RewardDesign, Transition, as_config
 from colav.rewards.qualitative import QualitativeConfig, ScanFeatures
@@ -309,8 +309,7 @@ class RiskComponents(NamedTuple):
 
 def own_velocity(psi: float, u: float, v: float) -> np.ndarray:
     """Own-ship over-ground velocity (north, east) [m/s] from heading and body surge/sway."""
-    c, s = math.cos(psi), math.sin(psi)
-    return np.array([u * c - v * s, u * s + v * c])
+    return np.array(velocity_over_ground(float(psi), float(u), float(v)))
 
 
 def ship_risk(own_xy, own_vel, own_psi: float, ts_xy, ts_vel, l_pp: float,
