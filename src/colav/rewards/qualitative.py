@@ -71,6 +71,7 @@ from typing import Any
 import numpy as np
 
 from colav.config import ConfigError
+from colav.geometry import wrap_angle
 from colav.rewards.base import RewardConfig, RewardDesign, Transition, as_config
 
 
@@ -176,7 +177,7 @@ def bearing_sector(theta, cfg: QualitativeConfig = DEFAULT):
 
     ``theta`` [rad], positive to starboard, any wrapping (it is wrapped to [-pi, pi)).
     """
-    th = (np.asarray(theta, float) + np.pi) % (2.0 * np.pi) - np.pi
+    th = wrap_angle(np.asarray(theta, float))
     lim = math.radians(cfg.stern_bearing)
     return np.where((th >= 0.0) & (th < lim), STARBOARD,
                     np.where((th >= -lim) & (th < 0.0), PORT, STERN))

@@ -63,7 +63,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from colav.config import ConfigError
-from colav.geometry import NO_RELATIVE_MOTION, velocity_over_ground
+from colav.geometry import NO_RELATIVE_MOTION, velocity_over_ground, wrap_angle
 from colav.geometry import cpa as geometry_cpa
 from colav.rewards.base import RewardConfig, RewardDesign, Transition, as_config
 from colav.rewards.qualitative import QualitativeConfig, ScanFeatures
@@ -240,7 +240,7 @@ def u_bearing(theta_t, cfg: RiskConfig = DEFAULT):
     θ_T < 0 (port): clip((θ_NU − |θ_T|)/(θ_NU − θ_NL), 0, 1)². ``theta_t`` [rad], wrapped to
     [−π, π).
     """
-    th = (np.asarray(theta_t, float) + np.pi) % (2.0 * np.pi) - np.pi
+    th = wrap_angle(np.asarray(theta_t, float))
     pu, pl = math.radians(cfg.theta_pu), math.radians(cfg.theta_pl)
     nu, nl = math.radians(cfg.theta_nu), math.radians(cfg.theta_nl)
     q = np.where(th >= 0.0, (pu - th) / (pu - pl), (nu - np.abs(th)) / (nu - nl))
@@ -321,7 +321,7 @@ def ship_risk(own_xy, own_vel, own_psi: float, ts_xy, ts_vel, l_pp: float,
     v_ts = np.asarray(ts_vel, float).reshape(-1, 2)
     w = v_ts - np.asarray(own_vel, float)
     r = np.hypot(p[:, 0], p[:, 1])
-    theta = (np.arctan2(p[:, 1], p[:, 0]) - own_psi + np.pi) % (2.0 * np.pi) - np.pi
+    theta = wrap_angle(np.arctan2(p[:, 1], p[:, 0]) - own_psi)
     dcpa, tcpa, vr = cpa(p, w)
     ud = u_dcpa(dcpa, cfg)
     ut = u_tcpa(tcpa, dcpa, vr, cfg)
@@ -385,7 +385,7 @@ class _ScalarCRI:
                 ut = q * q
         q = _clip01((d_u - dcpa) / (d_u - d_l))              # Eq. 3.5.4
         ud = q * q
-        th = (math.atan2(py, px) - psi + math.pi) % (2.0 * math.pi) - math.pi
+        th = wrap_angle(math.atan2(py, px) - psi)
         if th >= 0.0:                                        # Eq. 3.5.11 (clip, then square)
             q = _clip01((self.pu - th) / (self.pu - self.pl))
         else:
