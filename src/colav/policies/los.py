@@ -15,6 +15,8 @@ from typing import Any
 
 import numpy as np
 
+from colav.geometry import wrap_angle
+
 
 class LOSPolicy:
     """``a = [thrust, clip(gain * psi~, -1, 1)]`` with psi~ in radians (positive = to starboard).
@@ -90,7 +92,7 @@ class PathLOSPolicy:
         w, nav = base.world, base.nav
         xl, yl = w.path.position(nav.s + self.lookahead)
         o = w.own
-        err = (math.atan2(yl - o.y, xl - o.x) - o.psi + math.pi) % (2 * math.pi) - math.pi
+        err = wrap_angle(math.atan2(yl - o.y, xl - o.x) - o.psi)
         yaw = min(max(self.gain * err - self.damping * o.r, -1.0), 1.0)
         return np.array([self.thrust, yaw], np.float32)
 
