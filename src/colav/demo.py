@@ -9,8 +9,10 @@ import time
 from pathlib import Path
 
 from colav.agents import AGENT_DIR, available_agents
+from colav.registration import scenario_names
 
-COLREG_SCENARIOS = "head_on,crossing_starboard,crossing_port,overtaking,overtaken"
+COLREG_SCENARIOS = ",".join(scenario_names("encounter"))
+"""The COLREG suite: every encounter of the registry."""
 
 
 def _say(msg: str) -> None:
@@ -69,7 +71,8 @@ def run_demo(out_dir="colav-demo", episodes: int = 10, real_scenario: str = "tro
               "give-way vessel can be seen to fail.", ""]
     for pol in colreg_policies:
         stage += 1
-        _say(f"[{stage}/{n_stages}] COLREG suite, {pol}: 5 scenarios x {episodes} episodes")
+        _say(f"[{stage}/{n_stages}] COLREG suite, {pol}: "
+             f"{len(COLREG_SCENARIOS.split(','))} scenarios x {episodes} episodes")
         res = run_colreg_tests(pol, scenarios=COLREG_SCENARIOS, episodes=episodes, seed=seed,
                                out_dir=out / "colreg" / pol, figures=True)
         lines += [f"### {pol}", "", markdown_table(res.table, "colav"), ""]

@@ -4,6 +4,23 @@ from __future__ import annotations
 
 import argparse
 
+from colav.registration import scenario_names
+
+COLREG_SCENARIOS = scenario_names("encounter")
+"""Names ``--scenarios`` accepts (besides ``all``): the registry's encounters."""
+
+
+def scenario_list(text: str) -> str:
+    """``--scenarios`` value: ``all`` or a comma list of :data:`COLREG_SCENARIOS` names."""
+    if text.strip() == "all":
+        return "all"
+    names = [s.strip() for s in text.split(",")]
+    bad = [s for s in names if s not in COLREG_SCENARIOS]
+    if bad:
+        raise argparse.ArgumentTypeError(f"unknown scenarios {bad}; valid: "
+                                         f"{', '.join(COLREG_SCENARIOS)} or 'all'")
+    return ",".join(names)
+
 
 def _run(args) -> int:
     from colav.evaluation.colreg_harness import run_colreg_tests
@@ -38,9 +55,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                     "CSV), a per-episode verdict CSV and trajectory figures.")
     p.add_argument("--policy", default="hold_course", type=policy_argument,
                    help=f"{policy_help()} (default hold_course)")
-    p.add_argument("--scenarios", default="all",
-                   help="'all' or a comma list of head_on, crossing_starboard, crossing_port, "
-                        "overtaking, overtaken")
+    p.add_argument("--scenarios", default="all", type=scenario_list,
+                   help=f"'all' or a comma list of {', '.join(COLREG_SCENARIOS)}")
     p.add_argument("--episodes", type=int, default=100, help="episodes per scenario (100)")
     p.add_argument("--seed", type=int, default=0, help="seed of the first episode (0)")
     p.add_argument("--preset", default="colav", choices=sorted(PRESETS),

@@ -4,6 +4,11 @@ from __future__ import annotations
 
 import argparse
 
+from colav.registration import scenario_names
+
+DEMO_SCENARIOS = scenario_names("coastal", "replay")
+"""Choices of ``--scenario``: the registry's real-world scenarios."""
+
 
 def _run(args) -> int:
     from colav.demo import main_cli
@@ -22,8 +27,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--out", default="colav-demo", help="output directory for the report")
     p.add_argument("--episodes", type=int, default=10, help="episodes per COLREG scenario")
     p.add_argument("--full", action="store_true", help="the full 100 episodes per scenario")
-    p.add_argument("--scenario", default="trondheim",
-                   choices=["trondheim", "orland_agdenes", "froan", "goteborg_replay"],
+    p.add_argument("--scenario", default="trondheim", choices=DEMO_SCENARIOS,
                    help="real-world scenario")
     p.add_argument("--real-episodes", type=int, default=3, help="episodes in that scenario")
     p.add_argument("--seed", type=int, default=0, help="seed of the first episode")

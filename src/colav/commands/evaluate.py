@@ -4,6 +4,11 @@ from __future__ import annotations
 
 import argparse
 
+from colav.registration import env_ids, scenario_names
+
+EVALUATE_SCENARIOS = [*scenario_names("coastal", "replay"), *env_ids()]
+"""Choices of ``--scenario``: the registry's real-world scenario names and every registered id."""
+
 
 def _run(args) -> int:
     from colav.evaluation.evaluate import evaluate, format_table
@@ -29,8 +34,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                     "scenarios use SYNTHETIC traffic; the tables and figures say so.")
     p.add_argument("--policy", default="los", type=policy_argument,
                    help=f"{policy_help()} (default los)")
-    p.add_argument("--scenario", default="froan",
-                   help="froan, orland_agdenes, trondheim, goteborg_replay or a registered env id")
+    p.add_argument("--scenario", default="froan", choices=EVALUATE_SCENARIOS, metavar="SCENARIO",
+                   help=f"{', '.join(scenario_names('coastal', 'replay'))} or a registered env "
+                        f"id ({', '.join(env_ids())})")
     p.add_argument("--episodes", type=int, default=5, help="number of episodes (default 5)")
     p.add_argument("--seed", type=int, default=0, help="seed of the first episode (default 0)")
     p.add_argument("--out", default="evaluation", help="output directory (default ./evaluation)")

@@ -37,6 +37,7 @@ import numpy as np
 from colav.config import check_bool, check_choice, check_interval, check_range, override
 from colav.dynamics.cybership2 import VesselState
 from colav.envs.scenarios import MAX_OBJECTS
+from colav.registration import entries
 from colav.world.obstacles import TargetShips
 from colav.world.path import Path
 from colav.world.world import World
@@ -689,9 +690,8 @@ def _replay_data(own: str, align: str, nominal: float):
     return path, other, t0, {"t_utc": t_cpa, "distance": d_cpa}
 
 
-SCENARIO_CLASSES = {"trondheim": TrondheimScenario, "orland_agdenes": OrlandAgdenesScenario,
-                    "froan": FroanScenario, "goteborg_replay": GoteborgReplayScenario}
-"""Short names used by ``colav evaluate --scenario``."""
-ENV_OF = {"trondheim": "colav/Trondheim-v0", "orland_agdenes": "colav/OrlandAgdenes-v0",
-          "froan": "colav/Froan-v0", "goteborg_replay": "colav/GoteborgReplay-v0"}
-"""Registered env id of each scenario."""
+SCENARIO_CLASSES = {e.scenario: e.scenario_class for e in entries("coastal", "replay")}
+"""Real-world scenario classes by name (``colav evaluate --scenario``; a view of
+:data:`colav.registration.REGISTRY`)."""
+ENV_OF = {e.scenario: e.env_id for e in entries("coastal", "replay")}
+"""Registered env id of each real-world scenario (a view of the registry)."""

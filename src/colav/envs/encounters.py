@@ -53,6 +53,7 @@ from colav.colregs.cpa import cpa, straight_line_clearance
 from colav.colregs.presets import get_preset
 from colav.config import ConfigError, check_bool, check_choice, check_range, override
 from colav.dynamics.cybership2 import VesselModel, VesselState
+from colav.registration import entries
 from colav.sensing.rangefinder import SENSOR_RANGE
 from colav.world.obstacles import TargetShips
 from colav.world.path import Path
@@ -113,14 +114,8 @@ SPECS: dict[str, EncounterSpec] = {
         description="a faster TS overtakes the OS from dead astern; OS stands on (rule 17)"),
 }
 
-ENV_IDS = {
-    "head_on": "colav/HeadOn-v0",
-    "crossing_starboard": "colav/CrossingStarboard-v0",
-    "crossing_port": "colav/CrossingPort-v0",
-    "overtaking": "colav/Overtaking-v0",
-    "overtaken": "colav/Overtaken-v0",
-}
-"""Registered env id of each scenario (colav.registration)."""
+ENV_IDS = {e.scenario: e.env_id for e in entries("encounter")}
+"""Registered env id of each encounter name (a view of :data:`colav.registration.REGISTRY`)."""
 
 
 def meeting_geometry(bearing_deg: float, course_deg: float, start_range: float,

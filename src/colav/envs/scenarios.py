@@ -16,7 +16,8 @@ The built-in scenarios also have
 Optional attributes read by the evaluation tools: ``map_name`` (shipped coast region or None)
 and ``synthetic_traffic`` (True when the traffic is modelled, not real AIS).
 
-:data:`SCENARIOS` names every built-in scenario. A name fixes some options (an encounter name
+:data:`SCENARIOS` names every built-in scenario (a view of
+:data:`colav.registration.REGISTRY`). A name fixes some options (an encounter name
 fixes ``encounter``); the env's ``scenario_options`` add to them, never replace them.
 """
 
@@ -30,6 +31,7 @@ import numpy as np
 
 from colav.config import ConfigError, check_interval, check_range, override
 from colav.dynamics.cybership2 import VesselState
+from colav.registration import REGISTRY
 from colav.world.obstacles import StaticCircles, TargetShips
 from colav.world.path import random_training_path
 from colav.world.world import World
@@ -197,18 +199,10 @@ def _count_try(tries: int, what: str, fields: str) -> int:
     return tries + 1
 
 
-_ENCOUNTERS = ("head_on", "crossing_starboard", "crossing_port", "overtaking", "overtaken")
-SCENARIOS: dict[str, tuple[str, dict]] = {
-    "moving_obstacles": ("colav.envs.scenarios:MovingObstaclesScenario", {}),
-    "curriculum": ("colav.envs.curriculum:CurriculumScenario", {}),
-    **{enc: ("colav.envs.encounters:EncounterScenario", {"encounter": enc})
-       for enc in _ENCOUNTERS},
-    "trondheim": ("colav.envs.coastal:TrondheimScenario", {}),
-    "orland_agdenes": ("colav.envs.coastal:OrlandAgdenesScenario", {}),
-    "froan": ("colav.envs.coastal:FroanScenario", {}),
-    "goteborg_replay": ("colav.envs.coastal:GoteborgReplayScenario", {}),
-}
-"""Built-in scenario names: (class as ``"module:Class"``, options the name fixes)."""
+SCENARIOS: dict[str, tuple[str, dict]] = {e.scenario: (e.target, dict(e.options))
+                                        for e in REGISTRY}
+"""Built-in scenario names: (class as ``"module:Class"``, options the name fixes); a view of
+:data:`colav.registration.REGISTRY`."""
 
 
 def scenario_class(scenario: str) -> tuple[type, dict]:
