@@ -37,6 +37,7 @@ import numpy as np
 
 from colav.colregs.judge import judge_episode
 from colav.colregs.presets import get_preset
+from colav.evaluation.records import episode_statistics
 from colav.policies import SB3Policy, resolve  # noqa: F401  (SB3Policy: old import path)
 
 SCORE_KEYS = ("colreg_score", "score_safety", "score_delay", "score_apparent", "score_starboard",
@@ -111,6 +112,7 @@ def run_colreg_tests(policy, scenarios="all", episodes: int = 100, seed: int = 0
             rec = record_episode(env, pol, seed=seed + ep, max_steps=max_steps,
                                  policy_name=pol_name)
             v = judge_episode(rec, pr)[0]
+            st = episode_statistics(rec)
             params = dict(env.unwrapped.scenario.last_params)
             no_action = (params["clearance_no_action"] if pr.distance_measure == "hull"
                          else params["dcpa_no_action"])
@@ -118,8 +120,8 @@ def run_colreg_tests(policy, scenarios="all", episodes: int = 100, seed: int = 0
                    "expected_situation": SPECS[name].situation,
                    **{k: v_ for k, v_ in params.items() if k != "encounter"},
                    "real_risk": bool(no_action < pr.r_nm),
-                   "collision_env": rec.outcome["collision"],
-                   "reached_goal": rec.outcome["reached_goal"], "steps": rec.outcome["steps"],
+                   "collision_env": st["collision"],
+                   "reached_goal": st["reached_goal"], "steps": st["steps"],
                    **v.as_dict()}
             rows.append(row)
             if ep < keep:

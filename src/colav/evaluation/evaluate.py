@@ -28,6 +28,7 @@ from pathlib import Path
 
 import numpy as np
 
+from colav.evaluation.records import episode_statistics
 from colav.policies import PathLOSPolicy, resolve  # noqa: F401  (PathLOSPolicy: old path)
 
 
@@ -47,33 +48,22 @@ def _judge():
 
 
 def episode_row(rec, env_world_polygons=None) -> dict:
-    """Outcome row of one :class:`EpisodeRecord` (grounding = collision with land)."""
-    o = rec.outcome
-    grounding = False
-    ship_collision = False
-    if o.get("collision"):
-        grounding = bool(rec.meta.get("grounding", False))
-        ship_collision = not grounding
+    """Outcome row of one :class:`EpisodeRecord`: its :func:`episode_statistics`, rounded
+    (grounding = collision with land; mean |CTE| over all T+1 samples)."""
+    st = episode_statistics(rec)
     return {
         "seed": rec.meta.get("seed"),
-        "success": bool(o.get("reached_goal")) and not o.get("collision"),
-        "collision": bool(o.get("collision")),
-        "grounding": grounding,
-        "ship_collision": ship_collision,
-        "progress": round(float(o.get("progress", 0.0)), 4),
-        "mean_abs_cte": round(float(np.mean(np.abs(rec.cte))), 2),
-        "max_abs_cte": round(float(np.max(np.abs(rec.cte))), 2),
-        "steps": int(o.get("steps", rec.n_steps)),
-        "return": round(float(o.get("return", 0.0)), 3),
-        "min_ship_distance": round(_min_ship_distance(rec), 1),
+        "success": st["success"],
+        "collision": st["collision"],
+        "grounding": st["grounding"],
+        "ship_collision": st["ship_collision"],
+        "progress": round(st["progress"], 4),
+        "mean_abs_cte": round(st["mean_abs_cte"], 2),
+        "max_abs_cte": round(st["max_abs_cte"], 2),
+        "steps": st["steps"],
+        "return": round(st["return"], 3),
+        "min_ship_distance": round(st["min_ship_distance"], 1),
     }
-
-
-def _min_ship_distance(rec) -> float:
-    if rec.ship_pos.shape[1] == 0:
-        return float("inf")
-    d = np.hypot(rec.ship_pos[..., 0] - rec.own[:, None, 0], rec.ship_pos[..., 1] - rec.own[:, None, 1])
-    return float(d.min())
 
 
 def evaluate(policy: str, scenario: str = "froan", episodes: int = 5, out_dir=None,
@@ -102,16 +92,13 @@ def evaluate(policy: str, scenario: str = "froan", episodes: int = 5, out_dir=No
     if out is not None:
         (out / "records").mkdir(parents=True, exist_ok=True)
     judge = _judge()
-    rows, figs, verdict_rows = [], [], []
+    rows, stats, figs, verdict_rows = [], [], [], []
     for k in range(episodes):
         ep_seed = seed + k
         rec = record_episode(env, pol, seed=ep_seed, max_steps=max_steps, policy_name=pol_name)
-        w = base.world
-        grounded = bool(rec.outcome.get("collision")) and len(w.polygons) > 0 and \
-            w.polygons.intersects(_hull_polygon(w))
-        rec.meta["grounding"] = grounded
         rec.meta["traffic_note"] = note
         row = episode_row(rec)
+        stats.append(episode_statistics(rec))
         if judge is not None:
             try:
                 verdicts = [v for v in judge(rec) if v.applicable]
@@ -133,11 +120,11 @@ def evaluate(policy: str, scenario: str = "froan", episodes: int = 5, out_dir=No
     summary = {
         "env_id": env_id, "scenario": scenario, "policy": pol_name, "episodes": episodes,
         "traffic": traffic, "traffic_note": note,
-        "success_rate": float(np.mean([r["success"] for r in rows])) if rows else 0.0,
-        "collision_rate": float(np.mean([r["collision"] for r in rows])) if rows else 0.0,
-        "grounding_rate": float(np.mean([r["grounding"] for r in rows])) if rows else 0.0,
-        "mean_progress": float(np.mean([r["progress"] for r in rows])) if rows else 0.0,
-        "mean_abs_cte": float(np.mean([r["mean_abs_cte"] for r in rows])) if rows else 0.0,
+        "success_rate": _mean(stats, "success"),
+        "collision_rate": _mean(stats, "collision"),
+        "grounding_rate": _mean(stats, "grounding"),
+        "mean_progress": _mean(stats, "progress"),
+        "mean_abs_cte": _mean(stats, "mean_abs_cte"),
         "colreg_judge": judge is not None,
         "figures": figs,
     }
@@ -153,7 +140,8 @@ def evaluate(policy: str, scenario: str = "froan", episodes: int = 5, out_dir=No
             with open(out / "colreg_verdicts.csv", "w", newline="", encoding="utf-8") as fh:
                 if note:
                     fh.write(f"# {note}\n")
-                fields = sorted({k for r in verdict_rows for k in r}, key=lambda k: (k != "seed", k))
+                fields = sorted({k for r in verdict_rows for k in r},
+                                key=lambda k: (k != "seed", k))
                 wr = csv.DictWriter(fh, fieldnames=fields)
                 wr.writeheader()
                 wr.writerows(verdict_rows)
@@ -163,10 +151,9 @@ def evaluate(policy: str, scenario: str = "froan", episodes: int = 5, out_dir=No
     return summary
 
 
-def _hull_polygon(world):
-    import shapely
-
-    return shapely.Polygon(world.own_hull())
+def _mean(stats: list[dict], key: str) -> float:
+    """Mean over the episodes of one statistic (of the unrounded values; 0 without episodes)."""
+    return float(np.mean([s[key] for s in stats])) if stats else 0.0
 
 
 def format_table(summary: dict) -> str:

@@ -40,6 +40,7 @@ def manoeuvre_returns(rewards=("qualitative", "risk"), scenarios=DEFAULT_SCENARI
     import colav  # noqa: F401  (registers the env ids)
     from colav.colregs.judge import judge_episode
     from colav.envs.encounters import ENV_IDS
+    from colav.evaluation.records import episode_statistics
     from colav.evaluation.rollout import record_episode
     from colav.policies import resolve
 
@@ -56,9 +57,10 @@ def manoeuvre_returns(rewards=("qualitative", "risk"), scenarios=DEFAULT_SCENARI
                 ret, passed, coll = [], [], []
                 for ep in range(episodes):
                     rec = record_episode(env, pol, seed=seed + ep, policy_name=name)
-                    ret.append(float(np.sum(rec.rewards)))
+                    st = episode_statistics(rec)
+                    ret.append(st["return"])
                     passed.append(judge_episode(rec)[0].thesis_pass)
-                    coll.append(bool(rec.outcome["collision"]))
+                    coll.append(st["collision"])
                 rows.append({"reward": reward, "scenario": sc, "policy": str(spec),
                              "episodes": episodes, "return_mean": float(np.mean(ret)),
                              "return_std": float(np.std(ret)),

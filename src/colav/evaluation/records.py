@@ -19,10 +19,20 @@ field              shape            meaning (SI units, world x north / y east)
 ``ship_beam``      (n,)             target-ship beams [m]
 ``path``           (M, 2)           reference path sampled every ~10 m
 ``circles``        (k, 3)           static circles: x, y, radius [m]
+``obstacle_dist``  (T+1,)           own-ship centre to nearest obstacle boundary [m] (inf if
+                                    none; empty in older records, which did not store it)
 ``meta``           dict             env_id, seed, scenario, map (region name or None), policy,
                                     own hull length/beam, outcome (collision, reached_goal,
-                                    truncated, steps, final progress), synthetic_traffic, ...
+                                    truncated, steps, final progress, mean |CTE|, return),
+                                    grounding (the collision was with land),
+                                    synthetic_traffic, ...
 =================  ===============  ===========================================================
+
+Statistics: :func:`episode_statistics` is the one definition of the per-episode statistics
+(success, collision, progress, mean / max |CTE|, return, reward-term sums, closest distances).
+``colav evaluate``, ``colav colreg-test``, the reward landscape and the training monitor
+(:class:`colav.envs.wrappers.EpisodeStats`, which keeps the same per-sample arrays while it
+trains) all take their numbers from it, through :func:`sample_statistics`.
 
 Files: ``save(path)`` writes one ``.npz`` (arrays) whose ``meta`` entry is a JSON string; ``load``
 reads it back. Land polygons are not copied into the record: ``meta["map"]`` names the shipped
@@ -39,6 +49,7 @@ import numpy as np
 
 _ARRAYS = ("t", "own", "actions", "rewards", "cte", "progress", "ship_pos", "ship_vel",
            "ship_heading", "ship_length", "ship_beam", "path", "circles")
+_OPTIONAL = ("obstacle_dist",)
 
 
 @dataclass
@@ -58,6 +69,7 @@ class EpisodeRecord:
     circles: np.ndarray
     reward_terms: dict[str, np.ndarray] = field(default_factory=dict)
     meta: dict = field(default_factory=dict)
+    obstacle_dist: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
     @property
     def n_steps(self) -> int:
@@ -67,12 +79,16 @@ class EpisodeRecord:
     def outcome(self) -> dict:
         return self.meta.get("outcome", {})
 
+    def statistics(self) -> dict:
+        """:func:`episode_statistics` of this record."""
+        return episode_statistics(self)
+
     def save(self, path) -> Path:
         path = Path(path)
         if path.suffix != ".npz":
             path = path.with_suffix(".npz")
         path.parent.mkdir(parents=True, exist_ok=True)
-        arrays = {k: np.asarray(getattr(self, k)) for k in _ARRAYS}
+        arrays = {k: np.asarray(getattr(self, k)) for k in _ARRAYS + _OPTIONAL}
         for name, values in self.reward_terms.items():
             arrays[f"term_{name}"] = np.asarray(values)
         arrays["meta"] = np.array(json.dumps(self.meta, default=_json_default))
@@ -89,7 +105,7 @@ class EpisodeRecord:
                 missing = [k for k in (*_ARRAYS, "meta") if k not in data.files]
                 if missing:
                     raise ValueError(f"{path}: not a colav episode record (missing {missing})")
-                kw = {k: data[k] for k in _ARRAYS}
+                kw = {k: data[k] for k in _ARRAYS + _OPTIONAL if k in data.files}
                 terms = {k[5:]: data[k] for k in data.files if k.startswith("term_")}
                 meta = json.loads(str(data["meta"]))
         except (OSError, ValueError) as exc:
@@ -97,6 +113,82 @@ class EpisodeRecord:
                 raise
             raise ValueError(f"{path}: cannot read episode record: {exc}") from exc
         return cls(**kw, reward_terms=terms, meta=meta)
+
+
+def is_success(reached_goal, collision):
+    """Success: the goal was reached without a collision (both can happen on the same step).
+    Works on scalars (returns a bool) and on arrays (elementwise)."""
+    ok = np.logical_and(np.asarray(reached_goal, bool), np.logical_not(np.asarray(collision,
+                                                                                  bool)))
+    return bool(ok) if ok.ndim == 0 else ok
+
+
+def sample_statistics(*, cte, progress, rewards, reward_terms, collision: bool,
+                      reached_goal: bool, truncated: bool = False, grounding: bool = False,
+                      obstacle_dist=None, ship_dist=None) -> dict:
+    """The per-episode statistics from an episode's per-sample arrays: the one definition.
+
+    ``cte``, ``progress``, ``obstacle_dist`` and ``ship_dist`` hold the T+1 samples (sample 0
+    after reset, then one after every step), ``rewards`` and every ``reward_terms[name]`` the T
+    steps. Returns:
+
+    * ``collision``, ``reached_goal``, ``truncated``, ``grounding`` (collision with land),
+      ``ship_collision`` (any other collision) and ``success`` (:func:`is_success`);
+    * ``steps`` (T), ``progress`` (the final sample's);
+    * ``mean_abs_cte`` and ``max_abs_cte``: mean and max of |cross-track error| over all T+1
+      samples, the reset sample included [m];
+    * ``return`` (sum of the rewards) and ``r_<name>`` (sum of each reward term);
+    * ``min_obstacle_distance``: smallest own-ship-centre to obstacle-boundary distance over the
+      samples [m] (inf if there are no obstacles, NaN if not recorded);
+    * ``min_ship_distance``: smallest centre-to-centre distance to a target ship [m] (inf if
+      there are none, NaN if not given).
+    """
+    cte = np.abs(np.asarray(cte, float))
+    rewards = np.asarray(rewards, float)
+    collision, grounding = bool(collision), bool(grounding) and bool(collision)
+    out = {
+        "collision": collision,
+        "reached_goal": bool(reached_goal),
+        "success": is_success(reached_goal, collision),
+        "truncated": bool(truncated),
+        "grounding": grounding,
+        "ship_collision": collision and not grounding,
+        "steps": len(rewards),
+        "progress": float(np.asarray(progress, float)[-1]),
+        "mean_abs_cte": float(np.mean(cte)),
+        "max_abs_cte": float(np.max(cte)),
+        "return": float(np.sum(rewards)),
+        "min_obstacle_distance": _min_or_nan(obstacle_dist),
+        "min_ship_distance": _min_or_nan(ship_dist),
+    }
+    for name, values in reward_terms.items():
+        out[f"r_{name}"] = float(np.sum(np.asarray(values, float)))
+    return out
+
+
+def episode_statistics(record: EpisodeRecord) -> dict:
+    """The per-episode statistics of a record (:func:`sample_statistics`); the events
+    (collision, goal, truncation, grounding) are the env's, from ``meta``."""
+    o = record.outcome
+    if record.ship_pos.shape[1]:
+        d = np.hypot(record.ship_pos[..., 0] - record.own[:, None, 0],
+                     record.ship_pos[..., 1] - record.own[:, None, 1])
+        ship_dist = d.min(axis=1)
+    else:
+        ship_dist = np.full(len(record.t), np.inf)
+    return sample_statistics(
+        cte=record.cte, progress=record.progress, rewards=record.rewards,
+        reward_terms=record.reward_terms, collision=o.get("collision", False),
+        reached_goal=o.get("reached_goal", False), truncated=o.get("truncated", False),
+        grounding=record.meta.get("grounding", False),
+        obstacle_dist=record.obstacle_dist if len(record.obstacle_dist) else None,
+        ship_dist=ship_dist)
+
+
+def _min_or_nan(values) -> float:
+    if values is None:
+        return float("nan")
+    return float(np.min(np.asarray(values, float)))
 
 
 def _json_default(obj):

@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 
 import colav
-from colav.evaluation.records import EpisodeRecord
+from colav.evaluation.records import EpisodeRecord, episode_statistics
 from colav.policies.base import act_function, reset_policy
 
 
@@ -36,6 +36,7 @@ def record_episode(env, policy, seed: int, max_steps: int | None = None,
         [info["progress"]]
     ship_pos, ship_vel, ship_head = [world.ships.position.copy()], \
         [world.ships.velocity.copy()], [world.ships.heading.copy()]
+    obstacle_dist = [world.min_obstacle_distance()]
     actions, rewards, terms = [], [], {}
     term = trunc = False
     steps = 0
@@ -54,6 +55,7 @@ def record_episode(env, policy, seed: int, max_steps: int | None = None,
         ship_pos.append(world.ships.position.copy())
         ship_vel.append(world.ships.velocity.copy())
         ship_head.append(world.ships.heading.copy())
+        obstacle_dist.append(world.min_obstacle_distance())
         if max_steps is not None and steps >= max_steps:
             trunc = True
     path = world.path
@@ -74,13 +76,10 @@ def record_episode(env, policy, seed: int, max_steps: int | None = None,
             "collision": bool(info["collision"]),
             "reached_goal": bool(info["reached_goal"]),
             "truncated": bool(trunc and not term),
-            "steps": steps,
-            "progress": float(info["progress"]),
-            "mean_abs_cte": float(np.mean(np.abs(cte))),
-            "return": float(np.sum(rewards)),
         },
+        "grounding": bool(info["collision"]) and _grounded(world),
     }
-    return EpisodeRecord(
+    rec = EpisodeRecord(
         t=np.array(t), own=np.array(own), actions=np.array(actions).reshape(-1, 2),
         rewards=np.array(rewards), cte=np.array(cte, float), progress=np.array(prog, float),
         ship_pos=np.array(ship_pos).reshape(-1, n, 2) if n else np.zeros((len(t), 0, 2)),
@@ -90,4 +89,18 @@ def record_episode(env, policy, seed: int, max_steps: int | None = None,
         path=path.positions(s), circles=np.column_stack([c.centers, c.radii]) if len(c)
         else np.zeros((0, 3)),
         reward_terms={k: np.array(v) for k, v in terms.items()}, meta=meta,
+        obstacle_dist=np.array(obstacle_dist, float),
     )
+    stats = episode_statistics(rec)
+    meta["outcome"].update({k: stats[k] for k in ("steps", "progress", "mean_abs_cte",
+                                                  "return")})
+    return rec
+
+
+def _grounded(world) -> bool:
+    """Whether the own hull overlaps land (a collision with land: grounding)."""
+    if not len(world.polygons):
+        return False
+    import shapely
+
+    return bool(world.polygons.intersects(shapely.Polygon(world.own_hull())))
