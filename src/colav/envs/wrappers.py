@@ -10,7 +10,7 @@ key                         meaning
 ``collision``               1 if the episode ended in a collision, else 0
 ``reached_goal``            1 if the goal was reached, else 0
 ``progress``                final path progress in [0, 1]
-``mean_abs_cte``            mean absolute cross-track error over the episode [m]
+``mean_abs_cte``            mean |cross-track error| over the T+1 samples [m]
 ``min_obstacle_distance``   smallest own-ship-centre to obstacle distance [m]
 ``r_<term>``                episode sum of each reward term (path, static, dynamic,
                             existence, collision, colreg: ``rewards.base.TERM_NAMES``)
@@ -23,38 +23,55 @@ import math
 
 import gymnasium as gym
 
+from colav.evaluation.records import sample_statistics
 from colav.rewards.base import TERM_NAMES
+
 EPISODE_KEYS = ("collision", "reached_goal", "progress", "mean_abs_cte",
                 "min_obstacle_distance") + tuple(f"r_{t}" for t in TERM_NAMES)
 
 
 class EpisodeStats(gym.Wrapper):
-    """Adds the :data:`EPISODE_KEYS` statistics to the final ``info`` of each episode."""
+    """Adds the :data:`EPISODE_KEYS` statistics to the final ``info`` of each episode.
+
+    It keeps the per-sample quantities an :class:`~colav.evaluation.records.EpisodeRecord`
+    holds (|CTE| and obstacle distance after the reset and every step, the reward terms of every
+    step) and computes the statistics with the records' own
+    :func:`~colav.evaluation.records.sample_statistics`, so the monitor CSV and ``colav
+    evaluate`` give the same numbers for the same episode. Formatting for the CSV: collision and
+    reached_goal as 0 / 1, ``min_obstacle_distance`` -1 when there is no obstacle.
+    """
 
     def reset(self, **kwargs):
         obs, info = self.env.reset(**kwargs)
-        self._n = 0
-        self._abs_cte = abs(info["cross_track_error"])
-        self._min_d = self.env.unwrapped.world.min_obstacle_distance()
-        self._terms = dict.fromkeys(TERM_NAMES, 0.0)
+        self._cte, self._progress = [info["cross_track_error"]], [info["progress"]]
+        self._rewards = []
+        self._dist = [self.env.unwrapped.world.min_obstacle_distance()]
+        self._terms = {k: [] for k in TERM_NAMES}
         return obs, info
 
     def step(self, action):
         obs, r, term, trunc, info = self.env.step(action)
-        self._n += 1
-        self._abs_cte += abs(info["cross_track_error"])
-        d = self.env.unwrapped.world.min_obstacle_distance()
-        if d < self._min_d:
-            self._min_d = d
+        self._cte.append(info["cross_track_error"])
+        self._progress.append(info["progress"])
+        self._rewards.append(r)
+        self._dist.append(self.env.unwrapped.world.min_obstacle_distance())
         terms = info["reward_terms"]
         for k in TERM_NAMES:
-            self._terms[k] += terms[k]
+            self._terms[k].append(terms[k])
         if term or trunc:
+            st = sample_statistics(cte=self._cte, progress=self._progress,
+                                   rewards=self._rewards, reward_terms=self._terms,
+                                   collision=info["collision"],
+                                   reached_goal=info["reached_goal"],
+                                   truncated=trunc and not term,
+                                   obstacle_dist=self._dist)
             info = dict(info)
-            info["collision"] = int(info["collision"])
-            info["reached_goal"] = int(info["reached_goal"])
-            info["mean_abs_cte"] = self._abs_cte / (self._n + 1)
-            info["min_obstacle_distance"] = self._min_d if math.isfinite(self._min_d) else -1.0
+            info["collision"] = int(st["collision"])
+            info["reached_goal"] = int(st["reached_goal"])
+            info["progress"] = st["progress"]
+            info["mean_abs_cte"] = st["mean_abs_cte"]
+            d = st["min_obstacle_distance"]
+            info["min_obstacle_distance"] = d if math.isfinite(d) else -1.0
             for k in TERM_NAMES:
-                info[f"r_{k}"] = self._terms[k]
+                info[f"r_{k}"] = st[f"r_{k}"]
         return obs, r, term, trunc, info
