@@ -17,6 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
+from colav.evaluation.records import is_success
+
 
 def load_episodes(run_dir) -> dict[str, np.ndarray]:
     """All monitor rows of a run, merged in time order, as column arrays."""
@@ -107,8 +109,9 @@ def write_comparison(run_dirs, labels, out_path, window: int = 100) -> Path:
 def seed_curves(run_dirs, grid, window: int = 100, max_steps: float | None = None) -> dict:
     """Trailing-mean curves of several seeds of one approach on a common step grid.
 
-    For every run the trailing mean over ``window`` episodes of collision, success
-    (``reached_goal``) and progress is taken at the end of each episode (x = cumulative env
+    For every run the trailing mean over ``window`` episodes of collision, reached goal,
+    success (goal reached without collision, :func:`colav.evaluation.records.is_success`) and
+    progress is taken at the end of each episode (x = cumulative env
     steps) and linearly interpolated onto ``grid`` [steps]; grid points beyond a run's last
     episode are NaN. ``max_steps`` drops the episodes ending after that many steps, so runs of
     different length compare over the same budget. Returns ``{key: (n_runs, len(grid))}`` plus
@@ -116,19 +119,23 @@ def seed_curves(run_dirs, grid, window: int = 100, max_steps: float | None = Non
     never), a convergence-speed measure.
     """
     grid = np.asarray(grid, float)
-    out = {k: [] for k in ("collision", "reached_goal", "progress")}
+    out = {k: [] for k in ("collision", "reached_goal", "success", "progress")}
     to_half = []
     for run in run_dirs:
         ep = load_episodes(run)
         steps = np.cumsum(ep["l"])
         keep = steps <= max_steps if max_steps is not None else np.ones(len(steps), bool)
         steps = steps[keep]
-        smooth = {k: _smooth(np.nan_to_num(ep[k][keep]), window) for k in out}
+        cols = {k: np.nan_to_num(ep[k][keep]) for k in ("collision", "reached_goal",
+                                                         "progress")}
+        cols["success"] = is_success(cols["reached_goal"] > 0.5,
+                                     cols["collision"] > 0.5).astype(float)
+        smooth = {k: _smooth(cols[k], window) for k in out}
         for k, y in smooth.items():
             v = np.interp(grid, steps, y) if len(steps) else np.full(len(grid), np.nan)
             v[grid > (steps[-1] if len(steps) else -1)] = np.nan
             out[k].append(v)
-        hit = np.flatnonzero(smooth["reached_goal"] >= 0.5)
+        hit = np.flatnonzero(smooth["success"] >= 0.5)
         to_half.append(float(steps[hit[0]]) if hit.size else np.nan)
     res = {k: np.array(v) for k, v in out.items()}
     res["to_half"] = np.array(to_half)
@@ -151,7 +158,7 @@ def write_seed_comparison(groups: dict, out_path, window: int = 100,
     axes = fig.subplots(1, 3)
     for label, runs in groups.items():
         c = seed_curves(runs, grid, window, max_steps)
-        for ax, key, name in zip(axes, ("collision", "reached_goal", "progress"),
+        for ax, key, name in zip(axes, ("collision", "success", "progress"),
                                  ("collision rate", "success rate", "progress")):
             y = c[key]
             ok = np.all(np.isfinite(y), axis=0)

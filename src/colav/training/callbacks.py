@@ -12,13 +12,15 @@ import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 
 from colav.envs.wrappers import EPISODE_KEYS
+from colav.evaluation.records import is_success
 
 
 class ColavCallback(BaseCallback):
     """Collects finished episodes from ``infos`` and does all per-run bookkeeping.
 
     * per rollout: means of the episode statistics to the SB3 logger (TensorBoard), as
-      ``colav/<key>``, plus ``colav/collision_rate`` and ``colav/success_rate``, and one line in
+      ``colav/<key>``, plus ``colav/collision_rate`` and ``colav/success_rate`` (success = goal
+      reached without collision, :func:`colav.evaluation.records.is_success`), and one line in
       ``train.log``;
     * a tqdm progress bar with steps, episodes, collision and success rate (last 100 episodes);
     * a checkpoint every ``checkpoint_freq`` env steps, written atomically
@@ -105,8 +107,7 @@ class ColavCallback(BaseCallback):
                 self.logger.record(f"colav/{k}", float(np.mean(vals)))
             self.logger.record("colav/collision_rate",
                                float(np.mean([e.get("collision", 0.0) for e in eps])))
-            self.logger.record("colav/success_rate",
-                               float(np.mean([e.get("reached_goal", 0.0) for e in eps])))
+            self.logger.record("colav/success_rate", _success_rate(eps))
         self.logger.record("colav/episodes", self.n_episodes)
         post = self._postfix()
         self.log_file.write(
@@ -132,7 +133,7 @@ class ColavCallback(BaseCallback):
             return {"eps": 0, "coll": "-", "succ": "-", "rew": "-"}
         return {"eps": self.n_episodes,
                 "coll": f"{np.mean([e.get('collision', 0) for e in last]):.2f}",
-                "succ": f"{np.mean([e.get('reached_goal', 0) for e in last]):.2f}",
+                "succ": f"{_success_rate(last):.2f}",
                 "rew": f"{np.mean([e['reward'] for e in last]):.0f}"}
 
     def _rule_met(self) -> bool:
@@ -154,6 +155,12 @@ class ColavCallback(BaseCallback):
         self.model.save(tmp)
         os.replace(tmp, final)  # atomic: a kill never leaves a half-written checkpoint
         return final
+
+
+def _success_rate(eps: list[dict]) -> float:
+    """Fraction of episodes that reached the goal without a collision."""
+    return float(np.mean([is_success(e.get("reached_goal", 0.0) > 0.5,
+                                     e.get("collision", 0.0) > 0.5) for e in eps]))
 
 
 def checkpoints(run_dir) -> list[tuple[int, Path]]:
