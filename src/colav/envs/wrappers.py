@@ -23,7 +23,7 @@ import math
 
 import gymnasium as gym
 
-from colav.evaluation.records import sample_statistics
+from colav.episode_stats import sample_statistics
 from colav.rewards.base import TERM_NAMES
 
 EPISODE_KEYS = ("collision", "reached_goal", "progress", "mean_abs_cte",

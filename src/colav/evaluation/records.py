@@ -47,6 +47,8 @@ from pathlib import Path
 
 import numpy as np
 
+from colav.episode_stats import is_success, sample_statistics  # noqa: F401 (re-exported)
+
 _ARRAYS = ("t", "own", "actions", "rewards", "cte", "progress", "ship_pos", "ship_vel",
            "ship_heading", "ship_length", "ship_beam", "path", "circles")
 _OPTIONAL = ("obstacle_dist",)
@@ -115,57 +117,6 @@ class EpisodeRecord:
         return cls(**kw, reward_terms=terms, meta=meta)
 
 
-def is_success(reached_goal, collision):
-    """Success: the goal was reached without a collision (both can happen on the same step).
-    Works on scalars (returns a bool) and on arrays (elementwise)."""
-    ok = np.logical_and(np.asarray(reached_goal, bool), np.logical_not(np.asarray(collision,
-                                                                                  bool)))
-    return bool(ok) if ok.ndim == 0 else ok
-
-
-def sample_statistics(*, cte, progress, rewards, reward_terms, collision: bool,
-                      reached_goal: bool, truncated: bool = False, grounding: bool = False,
-                      obstacle_dist=None, ship_dist=None) -> dict:
-    """The per-episode statistics from an episode's per-sample arrays: the one definition.
-
-    ``cte``, ``progress``, ``obstacle_dist`` and ``ship_dist`` hold the T+1 samples (sample 0
-    after reset, then one after every step), ``rewards`` and every ``reward_terms[name]`` the T
-    steps. Returns:
-
-    * ``collision``, ``reached_goal``, ``truncated``, ``grounding`` (collision with land),
-      ``ship_collision`` (any other collision) and ``success`` (:func:`is_success`);
-    * ``steps`` (T), ``progress`` (the final sample's);
-    * ``mean_abs_cte`` and ``max_abs_cte``: mean and max of |cross-track error| over all T+1
-      samples, the reset sample included [m];
-    * ``return`` (sum of the rewards) and ``r_<name>`` (sum of each reward term);
-    * ``min_obstacle_distance``: smallest own-ship-centre to obstacle-boundary distance over the
-      samples [m] (inf if there are no obstacles, NaN if not recorded);
-    * ``min_ship_distance``: smallest centre-to-centre distance to a target ship [m] (inf if
-      there are none, NaN if not given).
-    """
-    cte = np.abs(np.asarray(cte, float))
-    rewards = np.asarray(rewards, float)
-    collision, grounding = bool(collision), bool(grounding) and bool(collision)
-    out = {
-        "collision": collision,
-        "reached_goal": bool(reached_goal),
-        "success": is_success(reached_goal, collision),
-        "truncated": bool(truncated),
-        "grounding": grounding,
-        "ship_collision": collision and not grounding,
-        "steps": len(rewards),
-        "progress": float(np.asarray(progress, float)[-1]),
-        "mean_abs_cte": float(np.mean(cte)),
-        "max_abs_cte": float(np.max(cte)),
-        "return": float(np.sum(rewards)),
-        "min_obstacle_distance": _min_or_nan(obstacle_dist),
-        "min_ship_distance": _min_or_nan(ship_dist),
-    }
-    for name, values in reward_terms.items():
-        out[f"r_{name}"] = float(np.sum(np.asarray(values, float)))
-    return out
-
-
 def episode_statistics(record: EpisodeRecord) -> dict:
     """The per-episode statistics of a record (:func:`sample_statistics`); the events
     (collision, goal, truncation, grounding) are the env's, from ``meta``."""
@@ -183,12 +134,6 @@ def episode_statistics(record: EpisodeRecord) -> dict:
         grounding=record.meta.get("grounding", False),
         obstacle_dist=record.obstacle_dist if len(record.obstacle_dist) else None,
         ship_dist=ship_dist)
-
-
-def _min_or_nan(values) -> float:
-    if values is None:
-        return float("nan")
-    return float(np.min(np.asarray(values, float)))
 
 
 def _json_default(obj):

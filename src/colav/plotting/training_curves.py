@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from colav.evaluation.records import is_success
+from colav.episode_stats import is_success
 
 
 def load_episodes(run_dir) -> dict[str, np.ndarray]:

@@ -12,7 +12,7 @@ import numpy as np
 from stable_baselines3.common.callbacks import BaseCallback
 
 from colav.envs.wrappers import EPISODE_KEYS
-from colav.evaluation.records import is_success
+from colav.episode_stats import is_success
 
 
 class ColavCallback(BaseCallback):
