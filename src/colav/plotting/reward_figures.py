@@ -41,6 +41,7 @@ from colav.rewards.qualitative import (
     static_weight,
 )
 from colav.rewards.risk import RiskConfig, range_bounds, u_bearing, u_dcpa, u_range, u_tcpa
+from colav.sensing.rangefinder import SENSOR_RANGE
 
 DEFAULT_L_PP = 12.55
 """Own hull length used for Fig. 3.5.4 [m] (VesselConfig.hull_length)."""
@@ -190,8 +191,8 @@ def fig_3_4_7(q: QualitativeConfig | None = None):
         ax.plot([xv], [0.5], "o", color=c)
         ax.annotate(f"{xv:.0f} m", (xv, 0.5), xytext=(6, -14), textcoords="offset points",
                     fontsize=8, color=c)
-    ax.axvline(1500.0, color="k", ls="--", lw=0.6)
-    ax.text(1520.0, 0.3, "sensor range\n1500 m", fontsize=7)
+    ax.axvline(SENSOR_RANGE, color="k", ls="--", lw=0.6)
+    ax.text(SENSOR_RANGE + 20.0, 0.3, f"sensor range\n{SENSOR_RANGE:.0f} m", fontsize=7)
     ax.set_xlabel("measured distance $x$ [m]")
     ax.set_ylabel(r"prioritisation factor $\lambda_i$ [-]")
     ax.set_ylim(0.0, 1.02)

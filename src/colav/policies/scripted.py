@@ -33,6 +33,8 @@ from typing import Any
 
 import numpy as np
 
+from colav.sensing.rangefinder import SENSOR_RANGE
+
 
 class TurnAndReturn:
     """Follow the path, turn ``turn_deg`` when a target is within ``trigger`` m, then return.
@@ -58,7 +60,7 @@ class TurnAndReturn:
     batched = False
 
     def __init__(self, turn_deg: float = 35.0, trigger: float = 1450.0, open_margin: float = 50.0,
-                 gain: float = 3.0, thrust: float = 1.0, sensor_range: float = 1500.0,
+                 gain: float = 3.0, thrust: float = 1.0, sensor_range: float = SENSOR_RANGE,
                  name: str | None = None, avoid_thrust: float | None = None):
         self.turn = math.radians(turn_deg)
         self.avoid_thrust = float(thrust if avoid_thrust is None else avoid_thrust)
