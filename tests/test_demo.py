@@ -32,3 +32,12 @@ def test_python_m_colav_demo_is_the_cli_command():
                        text=True, timeout=120)
     assert r.returncode == 0, r.stderr
     assert "usage: colav demo" in r.stdout and "--episodes" in r.stdout
+
+
+def test_report_says_which_traffic_is_synthetic():
+    from colav.demo import traffic_line
+
+    for name in ("trondheim", "orland_agdenes", "froan"):
+        assert "synthetic" in traffic_line(name) and "OpenStreetMap" in traffic_line(name)
+    assert "recorded AIS" in traffic_line("goteborg_replay")
+    assert "synthetic" not in traffic_line("goteborg_replay")

@@ -19,6 +19,18 @@ def _say(msg: str) -> None:
     print(msg, flush=True)
 
 
+def traffic_line(scenario: str) -> str:
+    """What the report says about a real-world scenario's traffic: synthetic in the Trondheim
+    fjord areas (everything shown must say so), recorded AIS in the Göteborg replay."""
+    from colav.envs.coastal import SCENARIO_CLASSES
+
+    if getattr(SCENARIO_CLASSES.get(scenario), "synthetic_traffic", True):
+        return ("**Traffic is synthetic** (modelled on public knowledge of these waters, not "
+                "real AIS). Map data © OpenStreetMap contributors (ODbL).")
+    return ("Traffic is **recorded AIS** (Danish Maritime Authority; "
+            "src/colav/data/files/PROVENANCE.md), replayed on open water.")
+
+
 def run_demo(out_dir="colav-demo", episodes: int = 10, real_scenario: str = "trondheim",
              real_episodes: int = 3, agents: list[str] | None = None, seed: int = 0,
              baseline: bool = True) -> Path:
@@ -80,9 +92,7 @@ def run_demo(out_dir="colav-demo", episodes: int = 10, real_scenario: str = "tro
         if fig.exists():
             lines += [f"![{pol} COLREG encounters]({fig.relative_to(out)})", ""]
 
-    lines += [f"## Real-world scenario: {real_scenario}", "",
-              "**Traffic is synthetic** (modelled on public knowledge of these waters, not real "
-              "AIS). Map data © OpenStreetMap contributors (ODbL).", "",
+    lines += [f"## Real-world scenario: {real_scenario}", "", traffic_line(real_scenario), "",
               "| policy | episodes | success | collision | grounding | mean progress |",
               "|---|---|---|---|---|---|"]
     figs = []
