@@ -4,7 +4,7 @@
 :data:`REGISTRY` holds one :class:`EnvEntry` per env id: the id, its scenario name and class,
 its kind (:data:`KINDS`), its default step limit and a one-line description. Every other list
 of scenarios or ids is a view of it: :data:`ENV_IDS` and :data:`SCENARIO_OF` here,
-:data:`colav.envs.scenarios.SCENARIOS`, :data:`colav.envs.encounters.ENV_IDS`,
+:data:`colav.envs.scenarios.SCENARIOS`, :data:`colav.scenarios.encounters.ENV_IDS`,
 ``colav.envs.coastal.SCENARIO_CLASSES`` / ``ENV_OF``, the choices of ``colav demo --scenario``,
 ``colav evaluate --scenario`` and ``colav colreg-test --scenarios``, and the table in
 ``docs/environment.md`` (a test checks that it lists exactly these ids).
@@ -71,15 +71,15 @@ class EnvEntry:
 
 
 def _encounter(env_id: str, name: str, description: str) -> EnvEntry:
-    return EnvEntry(env_id, name, "colav.envs.encounters:EncounterScenario", "encounter",
+    return EnvEntry(env_id, name, "colav.scenarios.encounters:EncounterScenario", "encounter",
                     description, {"encounter": name})
 
 
 REGISTRY: tuple[EnvEntry, ...] = (
     EnvEntry("colav/MovingObstacles-v0", "moving_obstacles",
-             "colav.envs.scenarios:MovingObstaclesScenario", "training",
+             "colav.scenarios.random_sea:MovingObstaclesScenario", "training",
              "training sea: random path, static and moving obstacles (thesis §3.1)"),
-    EnvEntry("colav/Curriculum-v0", "curriculum", "colav.envs.curriculum:CurriculumScenario",
+    EnvEntry("colav/Curriculum-v0", "curriculum", "colav.scenarios.curriculum:CurriculumScenario",
              "training", "training mixture: the training sea plus randomised encounters"),
     _encounter("colav/HeadOn-v0", "head_on", "head-on: TS dead ahead on a reciprocal course"),
     _encounter("colav/CrossingStarboard-v0", "crossing_starboard",

@@ -111,7 +111,7 @@ class EnvConfig:
     """Rangefinder suite [-]. Source: colav.sensing.rangefinder."""
     traffic: TrafficConfig = field(default_factory=TrafficConfig)
     """Training-sea layout [-], read by the ``moving_obstacles`` and ``curriculum`` scenarios
-    only (any other scenario rejects a non-default value). Source: colav.envs.scenarios."""
+    only (any other scenario rejects a non-default value). Source: colav.scenarios.random_sea."""
     reward: RewardConfig = field(default_factory=RewardConfig)
     """Shared reward constants [-]. Source: colav.rewards.base."""
     step_dt: float = 1.0

@@ -1,7 +1,7 @@
 """The COLREG test harness: scenarios x seeded episodes -> judge -> a Table-4.2.1-like table.
 
 :func:`run_colreg_tests` is the library function behind ``colav colreg-test`` and the tests. For
-every scenario (:data:`colav.envs.encounters.SPECS`) it runs ``episodes`` episodes with seeds
+every scenario (:data:`colav.scenarios.encounters.SPECS`) it runs ``episodes`` episodes with seeds
 ``seed, seed + 1, ...`` (the env RNG varies the TS bearing and course), records each
 (:func:`colav.evaluation.record_episode`), judges it (:func:`colav.colregs.judge_episode`) and
 aggregates per scenario:

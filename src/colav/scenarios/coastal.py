@@ -30,8 +30,8 @@ import numpy as np
 from colav.config import check_bool, check_interval, check_range, override
 from colav.data.traffic import load_traffic_model
 from colav.dynamics.cybership2 import VesselState
-from colav.envs.scenarios import MAX_OBJECTS
 from colav.scenarios.lanes import _lane_geometry, _region, _timed_track
+from colav.scenarios.random_sea import MAX_OBJECTS
 from colav.world.obstacles import TargetShips
 from colav.world.path import Path
 from colav.world.world import World
