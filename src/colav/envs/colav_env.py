@@ -91,8 +91,8 @@ from colav.rewards.base import (
     Transition,
     make_reward,
 )
-from colav.sensing.rangefinder import SensorConfig, cast_rays, ray_angles
-from colav.sensing.sectors import SectorPooler
+from colav.sensing.pipeline import make_pooler, sector_features, sense
+from colav.sensing.rangefinder import SensorConfig, ray_angles
 
 MAX_SUBSTEPS = 1000
 """Most integrator steps per env step (``step_dt / vessel.sim_dt``) [-]: beyond it one step
@@ -251,8 +251,7 @@ class ColavEnv(gym.Env):
         self.model = VesselModel(cfg.vessel)
         sc = cfg.sensor
         self.ray_angles = ray_angles(sc.n_rays)
-        self.pooler = SectorPooler(sc.n_rays, sc.n_sectors, sc.gamma_c, sc.feasibility_width,
-                                   sc.range)
+        self.pooler = make_pooler(sc)
         names = ["surge", "sway", "yaw_rate", "cross_track_error", "heading_error",
                  "lookahead_heading_error"]
         for k in range(sc.n_sectors):
@@ -399,30 +398,13 @@ class ColavEnv(gym.Env):
 
     # -- internals ------------------------------------------------------------------------------
     def _sense(self) -> None:
-        w, sc = self.world, self.config.sensor
-        o = w.own
-        if len(w.ships):
-            a, b, vel, owner = w.ship_segments(within=sc.range)
-        else:
-            a = b = vel = owner = None
-        if len(w.polygons):
-            idx = w.polygons.edges_facing(o.x, o.y, w.polygons.edges_near(o.x, o.y, sc.range))
-            pa, pb = w.polygons.a[idx], w.polygons.b[idx]
-            if a is None:
-                a, b = pa, pb
-                vel, owner = np.zeros((len(idx), 2)), np.full(len(idx), -1)
-            else:
-                a, b = np.concatenate([a, pa]), np.concatenate([b, pb])
-                vel = np.concatenate([vel, np.zeros((len(idx), 2))])
-                owner = np.concatenate([owner, np.full(len(idx), -1)])
-        c = w.circles
-        self.scan = cast_rays(o.x, o.y, o.psi, sc.n_rays, sc.range,
-                              c.centers if len(c) else None, c.radii if len(c) else None,
-                              a, b, vel, owner)
-        self.sector_distance = self.pooler.pool(
-            self.scan.distance, self.scan.moving if sc.moving_pooling == "nearest" else None)
-        self.sector_velocity = self.pooler.velocities(o.psi, self.scan.distance,
-                                                      self.scan.velocity, self.scan.moving)
+        w, o = self.world, self.world.own
+        reading = sense(self.config.sensor, self.pooler, o.x, o.y, o.psi, w.ships, w.circles,
+                        w.polygons)
+        self.scan = reading.scan
+        self.sector_distance = reading.sector_distance
+        self.sector_velocity = reading.sector_velocity
+        self._sensing = reading
 
     def _transition(self, prev, action, collision) -> Transition:
         return Transition(prev, action, self.world.own, self.nav, self.scan,
@@ -442,9 +424,7 @@ class ColavEnv(gym.Env):
         obs[3] = nav.cross_track_error / cfg.cte_scale
         obs[4] = nav.heading_error / math.pi
         obs[5] = nav.lookahead_heading_error / math.pi
-        obs[6:-1:3] = 1.0 - self.sector_distance / sc.range
-        obs[7:-1:3] = self.sector_velocity[:, 0] / sc.velocity_scale
-        obs[8:-1:3] = self.sector_velocity[:, 1] / sc.velocity_scale
+        obs[6:-1] = sector_features(self._sensing, sc)
         obs[-1] = lam
         np.clip(obs, self._low, self._high, out=obs)
         return obs.astype(np.float32)

@@ -21,6 +21,8 @@ field              shape            meaning (SI units, world x north / y east)
 ``circles``        (k, 3)           static circles: x, y, radius [m]
 ``obstacle_dist``  (T+1,)           own-ship centre to nearest obstacle boundary [m] (inf if
                                     none; empty in older records, which did not store it)
+``obs``            (T+1, F)         the observation the agent received at each sample (float32;
+                                    empty in older records, which did not store it)
 ``meta``           dict             env_id, seed, scenario, map (region name or None), policy,
                                     own hull length/beam, outcome (collision, reached_goal,
                                     truncated, steps, final progress, mean |CTE|, return),
@@ -51,7 +53,7 @@ from colav.episode_stats import is_success, sample_statistics  # noqa: F401 (re-
 
 _ARRAYS = ("t", "own", "actions", "rewards", "cte", "progress", "ship_pos", "ship_vel",
            "ship_heading", "ship_length", "ship_beam", "path", "circles")
-_OPTIONAL = ("obstacle_dist",)
+_OPTIONAL = ("obstacle_dist", "obs")
 
 
 @dataclass
@@ -72,6 +74,7 @@ class EpisodeRecord:
     reward_terms: dict[str, np.ndarray] = field(default_factory=dict)
     meta: dict = field(default_factory=dict)
     obstacle_dist: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    obs: np.ndarray = field(default_factory=lambda: np.zeros((0, 0), np.float32))
 
     @property
     def n_steps(self) -> int:

@@ -37,6 +37,7 @@ def record_episode(env, policy, seed: int, max_steps: int | None = None,
     ship_pos, ship_vel, ship_head = [world.ships.position.copy()], \
         [world.ships.velocity.copy()], [world.ships.heading.copy()]
     obstacle_dist = [world.min_obstacle_distance()]
+    observations = [np.array(obs, np.float32, copy=True)]
     actions, rewards, terms = [], [], {}
     term = trunc = False
     steps = 0
@@ -56,6 +57,7 @@ def record_episode(env, policy, seed: int, max_steps: int | None = None,
         ship_vel.append(world.ships.velocity.copy())
         ship_head.append(world.ships.heading.copy())
         obstacle_dist.append(world.min_obstacle_distance())
+        observations.append(np.array(obs, np.float32, copy=True))
         if max_steps is not None and steps >= max_steps:
             trunc = True
     path = world.path
@@ -89,7 +91,7 @@ def record_episode(env, policy, seed: int, max_steps: int | None = None,
         path=path.positions(s), circles=np.column_stack([c.centers, c.radii]) if len(c)
         else np.zeros((0, 3)),
         reward_terms={k: np.array(v) for k, v in terms.items()}, meta=meta,
-        obstacle_dist=np.array(obstacle_dist, float),
+        obstacle_dist=np.array(obstacle_dist, float), obs=np.array(observations),
     )
     stats = episode_statistics(rec)
     meta["outcome"].update({k: stats[k] for k in ("steps", "progress", "mean_abs_cte",

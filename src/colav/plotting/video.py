@@ -8,9 +8,12 @@ Each frame is drawn by :class:`colav.rendering.Renderer2D` (the same view as the
   come from the record;
 * the closest point is the path point at ``progress x path length``, the look-ahead point lies
   ``lookahead`` metres further on (default 3000 m, the env default);
-* the sensor rays and the sector closeness are **recomputed** from the recorded geometry with
-  ``sensor`` (default :class:`~colav.sensing.rangefinder.SensorConfig`), since a record does not
-  store scans;
+* the sensor rays and the sector distances are **recomputed** from the recorded state (own
+  pose, target ships, circles, land) by :func:`record_sensing`, which calls the env's own
+  sensing (:func:`colav.sensing.pipeline.sense`) with ``sensor`` (default
+  :class:`~colav.sensing.rangefinder.SensorConfig`, the env default): for a record of an env
+  with that sensor the replayed sector features equal the agent's observation bit for bit
+  (tested);
 * a record has no per-step COLREG labels, so the panel's COLREG entry reads "none";
 * land is drawn when the record's ``meta["map"]`` region can be loaded (see
   :func:`colav.plotting.trajectories.load_land`), and also used by the recomputed rays.
@@ -27,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from colav.world.snapshot import clip_land, hull_vertices, snapshot_from_arrays
+from colav.world.snapshot import clip_land, snapshot_from_arrays
 
 VIDEO_HINT = 'pip install "colav-drl[video]"'
 """Command that installs the video extra (imageio, imageio-ffmpeg)."""
@@ -46,17 +49,45 @@ def _along(path: np.ndarray, s_tab: np.ndarray, s: float) -> np.ndarray:
     return np.array([np.interp(s, s_tab, path[:, 0]), np.interp(s, s_tab, path[:, 1])])
 
 
+def record_sensing(record, land=None, sensor=None, steps=None) -> Iterator:
+    """Yield ``(k, Sensing)`` for the samples ``steps`` (default all) of ``record``: what the
+    agent's rangefinder read at sample k, from :func:`colav.sensing.pipeline.sense` (the env's
+    one sensing call) on the recorded own pose, target ships, circles and land.
+
+    ``land``: shapely polygons, default the record's ``meta["map"]`` region;
+    ``sensor``: the env's :class:`~colav.sensing.rangefinder.SensorConfig` (default config).
+    """
+    from colav.plotting.trajectories import load_land
+    from colav.sensing.pipeline import make_pooler, sense
+    from colav.sensing.rangefinder import SensorConfig
+    from colav.world.obstacles import StaticCircles, StaticPolygons, TargetShips
+
+    sc = sensor or SensorConfig()
+    pooler = make_pooler(sc)
+    land = load_land(record.meta.get("map")) if land is None else land
+    polygons = StaticPolygons(land or ())
+    c = np.asarray(record.circles, float).reshape(-1, 3)
+    circles = StaticCircles(c[:, :2], c[:, 2])
+    n_ships = record.ship_pos.shape[1]
+    for k in range(record.n_steps + 1) if steps is None else steps:
+        ships = TargetShips.at_state(record.ship_pos[k], record.ship_vel[k],
+                                     record.ship_heading[k], record.ship_length,
+                                     record.ship_beam) if n_ships else None
+        x, y, psi = (float(v) for v in record.own[k, :3])
+        yield k, sense(sc, pooler, x, y, psi, ships, circles, polygons)
+
+
 def record_snapshots(record, land=None, sensor=None, lookahead: float = 3000.0,
                      every: int = 1, land_radius: float = 4000.0) -> Iterator:
     """Yield a :class:`~colav.world.snapshot.WorldSnapshot` for every ``every``-th sample
     (always including the last one). ``land``: shapely polygons, default from ``meta["map"]``."""
     from colav.plotting.trajectories import credit_line, load_land
-    from colav.sensing.rangefinder import SensorConfig, cast_rays, ray_angles
-    from colav.sensing.sectors import SectorPooler
+    from colav.sensing.rangefinder import SensorConfig, ray_angles
+    from colav.sensing.sectors import sector_partition
 
     sc = sensor or SensorConfig()
     angles = ray_angles(sc.n_rays)
-    pooler = SectorPooler(sc.n_rays, sc.n_sectors, sc.gamma_c, sc.feasibility_width, sc.range)
+    kappa = sector_partition(sc.n_rays, sc.n_sectors, sc.gamma_c)
     land = load_land(record.meta.get("map")) if land is None else land
     credit = credit_line(record, land)
     path = np.asarray(record.path, float)
@@ -64,34 +95,13 @@ def record_snapshots(record, land=None, sensor=None, lookahead: float = 3000.0,
     circles = np.asarray(record.circles, float).reshape(-1, 3)
     L0 = float(record.meta.get("own_length", 12.55))
     B0 = float(record.meta.get("own_beam", 2.9))
-    n_ships = record.ship_pos.shape[1]
     T = record.n_steps
     steps = list(range(0, T + 1, max(1, int(every))))
     if steps[-1] != T:
         steps.append(T)
-    for k in steps:
+    for k, reading in record_sensing(record, land=land, sensor=sc, steps=steps):
         own = np.asarray(record.own[k], float)
-        x, y, psi = own[:3]
-        ext, holes = clip_land(land, x, y, land_radius) if land else ((), ())
-        seg_a, seg_b, seg_v, seg_t = [], [], [], []
-        if n_ships:
-            hulls = hull_vertices(record.ship_pos[k, :, 0], record.ship_pos[k, :, 1],
-                                  record.ship_heading[k], record.ship_length, record.ship_beam)
-            seg_a.append(hulls.reshape(-1, 2))
-            seg_b.append(np.roll(hulls, -1, axis=1).reshape(-1, 2))
-            seg_v.append(np.repeat(record.ship_vel[k], hulls.shape[1], axis=0))
-            seg_t.append(np.repeat(np.arange(n_ships), hulls.shape[1]))
-        for ring in (*ext, *holes):
-            seg_a.append(ring[:-1])
-            seg_b.append(ring[1:])
-            seg_v.append(np.zeros((len(ring) - 1, 2)))
-            seg_t.append(np.full(len(ring) - 1, -1))
-        segs = ((np.concatenate(seg_a), np.concatenate(seg_b), np.concatenate(seg_v),
-                 np.concatenate(seg_t)) if seg_a else (None, None, None, None))
-        scan = cast_rays(x, y, psi, sc.n_rays, sc.range,
-                         circles[:, :2] if len(circles) else None,
-                         circles[:, 2] if len(circles) else None, *segs)
-        sd = pooler.pool(scan.distance)
+        ext, holes = clip_land(land, own[0], own[1], land_radius) if land else ((), ())
         prog = float(record.progress[k])
         s = prog * s_tab[-1]
         terms = {name: float(v[k - 1]) for name, v in record.reward_terms.items()} if k else {}
@@ -102,8 +112,8 @@ def record_snapshots(record, land=None, sensor=None, lookahead: float = 3000.0,
             ship_beam=record.ship_beam, circles=circles, land=ext, land_holes=holes, path=path,
             closest_point=_along(path, s_tab, s),
             lookahead_point=_along(path, s_tab, s + lookahead),
-            sensor_range=sc.range, ray_angles=angles, ray_distances=scan.distance,
-            ray_sector=pooler.kappa, sector_distance=sd,
+            sensor_range=sc.range, ray_angles=angles, ray_distances=reading.scan.distance,
+            ray_sector=kappa, sector_distance=reading.sector_distance,
             cross_track_error=float(record.cte[k]), progress=prog, reward_terms=terms,
             attribution=credit)
 

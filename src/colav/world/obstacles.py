@@ -265,5 +265,39 @@ class TargetShips:
             self._vertices = self._rotated + self.position[:, None, :]
         return self._vertices
 
+    def segments(self, x: float, y: float, within: float | None = None):
+        """Hull edges ``(a, b, owner velocity, owner index)`` seen from (x, y).
+
+        With ``within`` only ships whose bounding circle comes within that distance of (x, y)
+        are returned (range culling). :meth:`colav.world.world.World.ship_segments` and the
+        sensing pipeline (:func:`colav.sensing.pipeline.sense`) call it.
+        """
+        v = self.vertices
+        if within is not None:
+            d = np.hypot(self.position[:, 0] - x, self.position[:, 1] - y)
+            idx = np.flatnonzero(d - self.radius < within)
+            v = v[idx]
+        else:
+            idx = np.arange(len(self))
+        m = v.shape[1]
+        a = v.reshape(-1, 2)
+        b = v[:, np.roll(np.arange(m), -1), :].reshape(-1, 2)
+        owner = np.repeat(idx, m)
+        return a, b, self.velocity[owner], owner
+
+    @classmethod
+    def at_state(cls, position, velocity, heading, lengths, beams) -> TargetShips:
+        """Ships frozen at one recorded state (positions ``(n, 2)``, velocities over ground
+        ``(n, 2)``, headings ``(n,)``): what the replay senses. Their hulls are computed by the
+        same arithmetic as the live ships' (:attr:`vertices`)."""
+        n = len(np.asarray(lengths).reshape(-1))
+        ships = cls(position, heading, np.zeros(n), lengths, beams)
+        ships.set_time(0.0)
+        ships.position = np.array(position, float).reshape(n, 2)
+        ships.heading = np.array(heading, float).reshape(n)
+        ships.velocity = np.array(velocity, float).reshape(n, 2)
+        ships._vertices = None
+        return ships
+
     def polygon(self, k: int) -> shapely.Polygon:
         return shapely.Polygon(self.vertices[k])

@@ -48,19 +48,7 @@ class World:
         With ``within`` only ships whose bounding circle comes within that distance of the own
         ship are returned (range culling).
         """
-        s = self.ships
-        v = s.vertices
-        if within is not None:
-            d = np.hypot(s.position[:, 0] - self.own.x, s.position[:, 1] - self.own.y)
-            idx = np.flatnonzero(d - s.radius < within)
-            v = v[idx]
-        else:
-            idx = np.arange(len(s))
-        m = v.shape[1]
-        a = v.reshape(-1, 2)
-        b = v[:, _NEXT_VERTEX[m], :].reshape(-1, 2)
-        owner = np.repeat(idx, m)
-        return a, b, s.velocity[owner], owner
+        return self.ships.segments(self.own.x, self.own.y, within)
 
     # -- collision ----------------------------------------------------------------------------
     def collision(self) -> bool:
@@ -110,9 +98,6 @@ class World:
                 best = min(best, float(np.min(_point_segment_distance(
                     x, y, self.polygons.a[idx], self.polygons.b[idx]))))
         return max(best, 0.0)
-
-
-_NEXT_VERTEX = {m: np.roll(np.arange(m), -1) for m in range(3, 13)}
 
 
 def _point_segment_distance(x, y, a, b):
