@@ -424,7 +424,7 @@ class ColavEnv(gym.Env):
         obs[3] = nav.cross_track_error / cfg.cte_scale
         obs[4] = nav.heading_error / math.pi
         obs[5] = nav.lookahead_heading_error / math.pi
-        obs[6:-1] = sector_features(self._sensing, sc)
+        obs[6:-1] = sector_features(self._sensing, sc, clip=False)  # clipped below
         obs[-1] = lam
         np.clip(obs, self._low, self._high, out=obs)
         return obs.astype(np.float32)

@@ -71,12 +71,22 @@ def sense(sensor: SensorConfig, pooler: SectorPooler, x: float, y: float, psi: f
     return Sensing(scan, sector_distance, sector_velocity)
 
 
-def sector_features(sensing: Sensing, sensor: SensorConfig) -> np.ndarray:
+SECTOR_LOW = (0.0, -1.0, -1.0)
+SECTOR_HIGH = (1.0, 1.0, 1.0)
+"""Bounds of each sector's (closeness, v_x, v_y) entries: the observation space's."""
+
+
+def sector_features(sensing: Sensing, sensor: SensorConfig, clip: bool = True) -> np.ndarray:
     """The observation's sector entries ``(3 D,)``: per sector closeness
     ``clip(1 - d_k / S_r, 0, 1)``, ``clip(v_x / velocity_scale, -1, 1)`` and
-    ``clip(v_y / velocity_scale, -1, 1)``, interleaved (float64)."""
-    out = np.empty(3 * len(sensing.sector_distance))
-    out[0::3] = np.clip(1.0 - sensing.sector_distance / sensor.range, 0.0, 1.0)
-    out[1::3] = np.clip(sensing.sector_velocity[:, 0] / sensor.velocity_scale, -1.0, 1.0)
-    out[2::3] = np.clip(sensing.sector_velocity[:, 1] / sensor.velocity_scale, -1.0, 1.0)
+    ``clip(v_y / velocity_scale, -1, 1)``, interleaved (float64). ``clip=False`` leaves the
+    clipping to a caller that clips the whole observation to the same bounds (the env's hot
+    path: one clip instead of four)."""
+    n = len(sensing.sector_distance)
+    out = np.empty(3 * n)
+    out[0::3] = 1.0 - sensing.sector_distance / sensor.range
+    out[1::3] = sensing.sector_velocity[:, 0] / sensor.velocity_scale
+    out[2::3] = sensing.sector_velocity[:, 1] / sensor.velocity_scale
+    if clip:
+        np.clip(out, np.tile(SECTOR_LOW, n), np.tile(SECTOR_HIGH, n), out=out)
     return out

@@ -281,7 +281,7 @@ class TargetShips:
             idx = np.arange(len(self))
         m = v.shape[1]
         a = v.reshape(-1, 2)
-        b = v[:, np.roll(np.arange(m), -1), :].reshape(-1, 2)
+        b = v[:, _next_vertex(m), :].reshape(-1, 2)
         owner = np.repeat(idx, m)
         return a, b, self.velocity[owner], owner
 
@@ -301,3 +301,15 @@ class TargetShips:
 
     def polygon(self, k: int) -> shapely.Polygon:
         return shapely.Polygon(self.vertices[k])
+
+
+_NEXT_VERTEX: dict[int, np.ndarray] = {}
+
+
+def _next_vertex(m: int) -> np.ndarray:
+    """Index of each hull vertex's successor (``roll(arange(m), -1)``), computed once per m:
+    ``np.roll`` on the step's hot path cost ~25 us a step."""
+    nxt = _NEXT_VERTEX.get(m)
+    if nxt is None:
+        nxt = _NEXT_VERTEX[m] = np.roll(np.arange(m), -1)
+    return nxt
