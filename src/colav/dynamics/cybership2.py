@@ -48,6 +48,8 @@ import math
 from dataclasses import dataclass
 from typing import NamedTuple
 
+import numpy as np
+
 from colav.dynamics.integrators import INTEGRATORS
 from colav.geometry import velocity_over_ground, wrap_angle
 
@@ -243,7 +245,7 @@ class VesselModel:
         _, _, psi, u, v, r = state
         scale = self.config.length_scale
         du, dv, dr = self.body_acceleration(u / scale, v / scale, r, thrust, moment)
-        cs, sn = math.cos(psi), math.sin(psi)
+        cs, sn = np.cos(psi), np.sin(psi)  # numpy on scalars too: one arithmetic for both paths
         return (u * cs - v * sn, u * sn + v * cs, r, du * scale, dv * scale, dr)
 
     def step(self, state: VesselState, action, dt: float) -> VesselState:
@@ -253,18 +255,26 @@ class VesselModel:
         """
         if not (dt > 0.0 and math.isfinite(dt)):
             raise ValueError(f"dt must be positive and finite, got {dt!r}")
-        thrust, moment = self.tau_from_action(float(action[0]), float(action[1]))
-        n_sub = max(1, math.ceil(dt / self.config.sim_dt - 1e-9))
+        y = self.step_arrays(tuple(state), float(action[0]), float(action[1]), dt)
+        return VesselState(*(float(v) for v in y))
+
+    def step_arrays(self, state: tuple, a0, a1, dt: float) -> tuple:
+        """:meth:`step` on a tuple ``(x, y, psi, u, v, r)`` of floats or of equal-shape arrays
+        (many vessels at once) with actions ``a0``, ``a1`` of the same shape: the same
+        arithmetic elementwise, so a vessel's result does not depend on the others."""
+        cfg = self.config
+        thrust = cfg.thrust_max * np.minimum(np.maximum(a0, 0.0), 1.0)
+        moment = cfg.moment_max * np.minimum(np.maximum(a1, -1.0), 1.0)
+        n_sub = max(1, math.ceil(dt / cfg.sim_dt - 1e-9))
         h = dt / n_sub
-        y = tuple(state)
+        y = state
 
         def f(s):
             return self.derivative(s, thrust, moment)
 
         for _ in range(n_sub):
             y = self._integrate(f, y, h)
-        psi = wrap_angle(y[2])
-        return VesselState(y[0], y[1], psi, y[3], y[4], y[5])
+        return (y[0], y[1], wrap_angle(y[2]), y[3], y[4], y[5])
 
     # -- analytic helpers (used by tests and docs) ----------------------------------------------
     @property

@@ -14,10 +14,10 @@ r"""Navigation features relative to the reference path (thesis Eq. 2.2.3-2.2.11,
 
 from __future__ import annotations
 
-import math
 from typing import NamedTuple
 
-from colav.geometry import wrap_angle
+import numpy as np
+
 from colav.world.path import Path
 
 
@@ -32,12 +32,17 @@ class NavFeatures(NamedTuple):
 
 def navigate(path: Path, x: float, y: float, psi: float, s_prev: float | None,
              lookahead: float, window: float = 300.0) -> NavFeatures:
-    """Compute :class:`NavFeatures` for a vessel at (x, y) with heading ``psi``."""
-    s = path.closest(x, y, s_prev, window)
-    eps = path.cross_track_error(x, y, s)
-    s_la = min(path.length, s + lookahead)
-    xl, yl = path.position(s_la)
-    psi_tilde = wrap_angle(math.atan2(yl - y, xl - x) - psi)
-    psi_la = wrap_angle(path.angle(s_la) - psi)
-    xe, ye = path.end
-    return NavFeatures(s, eps, psi_tilde, psi_la, s / path.length, math.hypot(xe - x, ye - y))
+    """Compute :class:`NavFeatures` for a vessel at (x, y) with heading ``psi``: one row of
+    :func:`colav.guidance.batch.project`, the arithmetic the env uses."""
+    from colav.guidance.batch import PathTables, project
+
+    rows = _ROW0
+    n = project(PathTables.of(path), rows, np.array([x], float), np.array([y], float),
+                np.array([psi], float), None if s_prev is None else np.array([s_prev], float),
+                lookahead, window)
+    return NavFeatures(float(n.s[0]), float(n.cross_track_error[0]), float(n.heading_error[0]),
+                       float(n.lookahead_heading_error[0]), float(n.progress[0]),
+                       float(n.goal_distance[0]))
+
+
+_ROW0 = np.zeros(1, np.intp)
