@@ -1,6 +1,13 @@
 """Rangefinder suite: vectorised ray casting, logistic sector partition, feasibility pooling."""
 
-from colav.sensing.rangefinder import RayScan, SensorConfig, cast_rays, ray_angles
+from colav.sensing.rangefinder import (
+    BatchScan,
+    RayScan,
+    SensorConfig,
+    cast_rays,
+    cast_rays_batch,
+    ray_angles,
+)
 from colav.sensing.sectors import (
     feasibility_pooling,
     feasibility_pooling_reference,
@@ -8,6 +15,6 @@ from colav.sensing.sectors import (
 )
 
 __all__ = [
-    "RayScan", "SensorConfig", "cast_rays", "ray_angles", "sector_partition",
-    "feasibility_pooling", "feasibility_pooling_reference",
+    "BatchScan", "RayScan", "SensorConfig", "cast_rays", "cast_rays_batch", "ray_angles",
+    "sector_partition", "feasibility_pooling", "feasibility_pooling_reference",
 ]

@@ -8,6 +8,11 @@ scan, sector distances and sector velocities, bit for bit.
 
 :func:`sector_features` turns them into the ``3 D`` sector entries of the observation
 (closeness, v_x, v_y per sector, scaled and clipped as in the observation box).
+
+:func:`sense_batch` and :func:`sector_features_batch` do the same for ``N`` own ships
+("members") at once, from obstacles the caller has gathered into flat arrays with a member
+index; member ``i`` of the result equals the one-member call on member ``i``'s obstacles bit for
+bit. :func:`sense` and :func:`sector_features` are their one-member forms.
 """
 
 from __future__ import annotations
@@ -16,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from colav.sensing.rangefinder import RayScan, SensorConfig, cast_rays
+from colav.sensing.rangefinder import BatchScan, RayScan, SensorConfig, cast_rays_batch
 from colav.sensing.sectors import SectorPooler
 
 
@@ -32,6 +37,25 @@ class Sensing:
     """Sector velocities ``(D, 2)``: v_x clockwise, v_y towards the own ship [m/s]."""
 
 
+@dataclass
+class BatchSensing:
+    """The sensor readings of ``N`` own ships; row ``i`` is member ``i``'s :class:`Sensing`."""
+
+    scan: BatchScan
+    """Per-ray returns ``(N, R)``."""
+    sector_distance: np.ndarray
+    """Pooled distance per member and sector ``(N, D)`` [m]."""
+    sector_velocity: np.ndarray
+    """Sector velocities ``(N, D, 2)``: v_x clockwise, v_y towards the own ship [m/s]."""
+
+    def __len__(self) -> int:
+        return len(self.sector_distance)
+
+    def member(self, i: int) -> Sensing:
+        """Member ``i``'s reading (views of row ``i``)."""
+        return Sensing(self.scan.member(i), self.sector_distance[i], self.sector_velocity[i])
+
+
 def make_pooler(sensor: SensorConfig) -> SectorPooler:
     """The sector layout of ``sensor``."""
     return SectorPooler(sensor.n_rays, sensor.n_sectors, sensor.gamma_c,
@@ -41,6 +65,9 @@ def make_pooler(sensor: SensorConfig) -> SectorPooler:
 def sense(sensor: SensorConfig, pooler: SectorPooler, x: float, y: float, psi: float,
           ships=None, circles=None, polygons=None) -> Sensing:
     """Scan from (x, y) with heading ``psi`` and pool the scan into sectors.
+
+    Gathers the target ships' hull edges and the land edges facing (x, y), then reads member 0
+    of :func:`sense_batch` with one own ship.
 
     Args:
         ships: :class:`~colav.world.obstacles.TargetShips` (or None).
@@ -62,18 +89,49 @@ def sense(sensor: SensorConfig, pooler: SectorPooler, x: float, y: float, psi: f
             vel = np.concatenate([vel, np.zeros((len(idx), 2))])
             owner = np.concatenate([owner, np.full(len(idx), -1)])
     has_c = circles is not None and len(circles)
-    scan = cast_rays(x, y, psi, sensor.n_rays, sensor.range,
-                     circles.centers if has_c else None, circles.radii if has_c else None,
-                     a, b, vel, owner)
-    sector_distance = pooler.pool(
+    return sense_batch(sensor, pooler, (x,), (y,), (psi,),
+                       (circles.centers, circles.radii, None) if has_c else None,
+                       (a, b, vel, owner, None) if a is not None else None).member(0)
+
+
+def sense_batch(sensor: SensorConfig, pooler: SectorPooler, x, y, psi, circles=None,
+                segments=None) -> BatchSensing:
+    """Scan from ``N`` own poses ``x, y, psi (N,)`` at once and pool every scan into sectors.
+
+    Args:
+        circles: ``(centers (C, 2), radii (C,), member (C,))``: static circles of all members.
+        segments: ``(a (S, 2), b (S, 2), velocity (S, 2), target (S,), member (S,))``: the
+            edges each member sees (target-ship hulls and the land edges facing it) with their
+            owner's world velocity (0 for land) and member-local target-ship index (-1 for
+            land). ``member`` values lie in ``[0, N)``; with ``N = 1`` it may be None.
+    """
+    psi = np.asarray(psi, dtype=float).reshape(-1)
+    cc = cr = cm = a = b = vel = tgt = sm = None
+    if circles is not None:
+        cc, cr, cm = circles
+    if segments is not None:
+        a, b, vel, tgt, sm = segments
+    scan = cast_rays_batch(x, y, psi, sensor.n_rays, sensor.range, cc, cr, cm,
+                           a, b, vel, tgt, sm)
+    sector_distance = pooler.pool_batch(
         scan.distance, scan.moving if sensor.moving_pooling == "nearest" else None)
-    sector_velocity = pooler.velocities(psi, scan.distance, scan.velocity, scan.moving)
-    return Sensing(scan, sector_distance, sector_velocity)
+    sector_velocity = pooler.velocities_batch(psi, scan.distance, scan.velocity, scan.moving)
+    return BatchSensing(scan, sector_distance, sector_velocity)
 
 
 SECTOR_LOW = (0.0, -1.0, -1.0)
 SECTOR_HIGH = (1.0, 1.0, 1.0)
 """Bounds of each sector's (closeness, v_x, v_y) entries: the observation space's."""
+
+_BOUNDS: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+
+
+def _bounds(n_sectors: int) -> tuple[np.ndarray, np.ndarray]:
+    """SECTOR_LOW and SECTOR_HIGH tiled over ``n_sectors`` (cached)."""
+    lh = _BOUNDS.get(n_sectors)
+    if lh is None:
+        lh = _BOUNDS[n_sectors] = (np.tile(SECTOR_LOW, n_sectors), np.tile(SECTOR_HIGH, n_sectors))
+    return lh
 
 
 def sector_features(sensing: Sensing, sensor: SensorConfig, clip: bool = True) -> np.ndarray:
@@ -81,12 +139,24 @@ def sector_features(sensing: Sensing, sensor: SensorConfig, clip: bool = True) -
     ``clip(1 - d_k / S_r, 0, 1)``, ``clip(v_x / velocity_scale, -1, 1)`` and
     ``clip(v_y / velocity_scale, -1, 1)``, interleaved (float64). ``clip=False`` leaves the
     clipping to a caller that clips the whole observation to the same bounds (the env's hot
-    path: one clip instead of four)."""
-    n = len(sensing.sector_distance)
-    out = np.empty(3 * n)
-    out[0::3] = 1.0 - sensing.sector_distance / sensor.range
-    out[1::3] = sensing.sector_velocity[:, 0] / sensor.velocity_scale
-    out[2::3] = sensing.sector_velocity[:, 1] / sensor.velocity_scale
+    path: one clip instead of four). The one-member form of :func:`sector_features_batch`."""
+    return _features(sensing.sector_distance[None], sensing.sector_velocity[None], sensor,
+                     clip)[0]
+
+
+def sector_features_batch(bsensing: BatchSensing, sensor: SensorConfig,
+                          clip: bool = True) -> np.ndarray:
+    """:func:`sector_features` of every member ``(N, 3 D)``."""
+    return _features(bsensing.sector_distance, bsensing.sector_velocity, sensor, clip)
+
+
+def _features(sector_distance, sector_velocity, sensor: SensorConfig, clip: bool) -> np.ndarray:
+    n, d = sector_distance.shape
+    out = np.empty((n, 3 * d))
+    out[:, 0::3] = 1.0 - sector_distance / sensor.range
+    out[:, 1::3] = sector_velocity[..., 0] / sensor.velocity_scale
+    out[:, 2::3] = sector_velocity[..., 1] / sensor.velocity_scale
     if clip:
-        np.clip(out, np.tile(SECTOR_LOW, n), np.tile(SECTOR_HIGH, n), out=out)
+        low, high = _bounds(d)
+        np.clip(out, low, high, out=out)
     return out

@@ -6,15 +6,20 @@ Rays
     port of astern, ``N/2 - 1`` and ``N/2`` lie half a step either side of the bow, and the set is
     mirror-symmetric (ray ``i`` mirrors ray ``N-1-i``). With N = 180 the rays sit at ±1°, ±3°, …
 
-Algorithm (no Python loop over rays or over obstacles of one kind)
-    1. Cull obstacles whose bounding circle lies beyond the range ``S_r``.
+Algorithm (no Python loop over rays, obstacles or own ships)
+    :func:`cast_rays_batch` scans from ``N`` own ships ("members") at once, each obstacle
+    tagged with its member; :func:`cast_rays` is its one-member call.
+
+    1. Cull obstacles whose bounding circle lies beyond the range ``S_r`` from their member.
     2. For every remaining obstacle (circle or polygon edge) compute the angular interval it
-       subtends from the own ship and expand it into the (obstacle, ray) pairs whose ray lies in
-       that interval (``np.repeat`` on the per-obstacle ray counts). A distant obstacle thus costs
-       a few pairs, not ``N``.
+       subtends from its member and expand it into the (member, obstacle, ray) pairs whose ray
+       lies in that interval (``np.repeat`` on the per-obstacle ray counts). A distant obstacle
+       thus costs a few pairs, not ``N``.
     3. Intersect each pair analytically (ray–circle quadratic, ray–segment cross products).
-    4. Reduce to the nearest hit per ray with ``np.minimum.at``; the hit obstacle's velocity and
-       kind are taken from the winning pair.
+    4. Reduce to the nearest hit per (member, ray) with ``np.minimum.at`` on a flat
+       ``member * R + ray`` key; a target ship's velocity and index are taken from the winning
+       pair (ties: a ship beats a static return, the later of two ships in the member's own
+       obstacle order wins). Each member's row is therefore bit for bit its one-member scan.
 
 Distances are measured from the own ship's reference point (the centre of its hull) and lie in
 ``[0, S_r]``; ``S_r`` means no return.
@@ -102,16 +107,50 @@ class RayScan:
     """Index of the target ship hit (-1 if the return is static or absent)."""
 
 
-def _expand_pairs(lo: np.ndarray, hi: np.ndarray, n_rays: int):
-    """(owner, ray) pairs for integer ray-index intervals [lo, hi] (inclusive, may wrap)."""
-    counts = np.maximum(hi - lo + 1, 0)
-    total = int(counts.sum())
-    if total == 0:
-        empty = np.zeros(0, dtype=np.intp)
-        return empty, empty
-    owner = np.repeat(np.arange(len(lo)), counts)
-    shift = lo - (np.cumsum(counts) - counts)
-    return owner, (np.arange(total) + shift[owner]) % n_rays
+@dataclass
+class BatchScan:
+    """Scans of ``N`` own ships ("members") at once; row ``i`` is member ``i``'s :class:`RayScan`.
+
+    Arrays have shape ``(N, R)`` (``(N, R, 2)`` for the velocity), ``R`` the number of rays.
+    """
+
+    distance: np.ndarray
+    """Distance to the nearest return [m], ``S_r`` if none."""
+    velocity: np.ndarray
+    """World-frame velocity (north, east) of the obstacle hit [m/s]; 0 if none/static."""
+    moving: np.ndarray
+    """True where the nearest return is a target ship."""
+    static: np.ndarray
+    """True where the nearest return is a static obstacle."""
+    target: np.ndarray
+    """Member-local index of the target ship hit (-1 if the return is static or absent)."""
+
+    def __len__(self) -> int:
+        return len(self.distance)
+
+    def member(self, i: int) -> RayScan:
+        """Member ``i``'s scan (views of row ``i``)."""
+        return RayScan(self.distance[i], self.velocity[i], self.moving[i], self.static[i],
+                       self.target[i])
+
+
+_PREFILTER_MIN = 128
+"""From this many obstacles on, range culling runs a cheap superset test first and the exact
+test (with ``hypot``) only on what passes it; the culled set is the same."""
+
+
+def _members(member, count: int, n: int, name: str):
+    """Validated member index array of ``count`` obstacles, or None (all belong to member 0)."""
+    if member is None:
+        if n != 1:
+            raise ValueError(f"{name} is required when more than one own ship is cast")
+        return None
+    member = np.asarray(member, dtype=np.intp)
+    if member.shape != (count,):
+        raise ValueError(f"{name} must have shape ({count},), got {member.shape}")
+    if count and (member.min() < 0 or member.max() >= n):
+        raise ValueError(f"{name} values must lie in [0, {n})")
+    return member
 
 
 def cast_rays(
@@ -135,104 +174,219 @@ def cast_rays(
         seg_velocity: world velocity ``(m, 2)`` of each segment's owner (0 for land).
         seg_target: target-ship index of each segment's owner, ``-1`` for static segments.
 
-    Returns a :class:`RayScan`.
+    Returns a :class:`RayScan`: member 0 of :func:`cast_rays_batch` with one own ship.
     """
+    return cast_rays_batch((x,), (y,), (psi,), n_rays, max_range, circle_centers, circle_radii,
+                           None, seg_a, seg_b, seg_velocity, seg_target, None).member(0)
+
+
+def cast_rays_batch(
+    x: np.ndarray,
+    y: np.ndarray,
+    psi: np.ndarray,
+    n_rays: int,
+    max_range: float,
+    circle_centers: np.ndarray | None = None,
+    circle_radii: np.ndarray | None = None,
+    circle_member: np.ndarray | None = None,
+    seg_a: np.ndarray | None = None,
+    seg_b: np.ndarray | None = None,
+    seg_velocity: np.ndarray | None = None,
+    seg_target: np.ndarray | None = None,
+    seg_member: np.ndarray | None = None,
+) -> BatchScan:
+    """Cast ``n_rays`` rays from each of ``N`` own ships at once (no Python loop over them).
+
+    Args:
+        x, y, psi: own poses ``(N,)``.
+        circle_centers, circle_radii: static circles ``(C, 2)``, ``(C,)`` of all members.
+        circle_member: member of each circle ``(C,)``, values in ``[0, N)`` (may be None when
+            ``N = 1``).
+        seg_a, seg_b: segment endpoints ``(S, 2)`` of all members (target-ship hulls, land).
+        seg_velocity: world velocity ``(S, 2)`` of each segment's owner (0 for land).
+        seg_target: member-local target-ship index of each segment's owner, ``-1`` for static
+            segments.
+        seg_member: member of each segment ``(S,)`` (may be None when ``N = 1``).
+
+    Member ``i``'s row equals, bit for bit, this function called with ``N = 1`` on member
+    ``i``'s obstacles alone (in their relative order): every step is elementwise per obstacle
+    or per (member, obstacle, ray) pair, and rays are reduced per (member, ray) key; ties
+    between pairs are broken by pair order, which within a member is that member's own.
+
+    Returns a :class:`BatchScan`.
+    """
+    x = np.asarray(x, dtype=float).reshape(-1)
+    y = np.asarray(y, dtype=float).reshape(-1)
+    psi = np.asarray(psi, dtype=float).reshape(-1)
+    n = x.size
+    if y.shape != (n,) or psi.shape != (n,):
+        raise ValueError("x, y and psi must have the same length")
     step = 2.0 * math.pi / n_rays
     theta0 = -math.pi + 0.5 * step  # body bearing of ray 0
     inv_step = 1.0 / step
-    dist = np.full(n_rays, float(max_range))
-    velocity = np.zeros((n_rays, 2))
-    moving = np.zeros(n_rays, bool)
-    static = np.zeros(n_rays, bool)
-    target = np.full(n_rays, -1, dtype=np.intp)
+    max_range = float(max_range)
+    size = n * n_rays
+    dist = np.empty(size)
+    dist.fill(max_range)
+    moving = np.zeros(size, bool)
+    target = np.empty(size, dtype=np.intp)
+    target.fill(-1)
+    velocity = np.zeros((size, 2))
+
+    def result(any_moving: bool = False) -> BatchScan:
+        static = dist < max_range   # every return is a target ship's or a static one
+        if any_moving:
+            static[moving] = False
+        return BatchScan(dist.reshape(n, n_rays), velocity.reshape(n, n_rays, 2),
+                         moving.reshape(n, n_rays), static.reshape(n, n_rays),
+                         target.reshape(n, n_rays))
+
+    # Own positions: broadcast as one row when no member arrays are given (N = 1), else
+    # gathered per obstacle; the float64 arithmetic is the same.
+    xy = np.array((x, y)).T
 
     # 1. Range culling and angular interval [lo, hi] (ray indices) of every obstacle.
-    los, his = [], []
+    los, his, mems = [], [], []
     n_circ = 0
     if circle_centers is not None and len(circle_centers):
-        cdx = circle_centers[:, 0] - x
-        cdy = circle_centers[:, 1] - y
-        cd = np.hypot(cdx, cdy)
-        ck = np.flatnonzero(cd - circle_radii < max_range)
+        cm = _members(circle_member, len(circle_centers), n, "circle_member")
+        rel = circle_centers - (xy if cm is None else xy.take(cm, axis=0))
+        if len(rel) >= _PREFILTER_MIN:
+            # Superset of the exact test below (hypot(d) - r < S_r), without hypot: squares
+            # with a margin far above their rounding error (coordinates below 1e150).
+            reach = (np.maximum(circle_radii, 0.0) + max_range) * (1.0 + 1e-9) + 1e-9
+            sq = rel * rel
+            ck = (sq[:, 0] + sq[:, 1] < reach * reach).nonzero()[0]
+            rel, rad = rel.take(ck, axis=0), circle_radii[ck]
+            cd = np.hypot(rel[:, 0], rel[:, 1])
+            keep = (cd - rad < max_range).nonzero()[0]
+            ck = ck[keep]
+        else:
+            cd = np.hypot(rel[:, 0], rel[:, 1])
+            keep = ck = (cd - circle_radii < max_range).nonzero()[0]
+            rad = circle_radii
         if ck.size:
-            cdx, cdy, cd, rad = cdx[ck], cdy[ck], cd[ck], circle_radii[ck]
+            rel, cd, rad = rel.take(keep, axis=0), cd[keep], rad[keep]
+            cdx, cdy = rel[:, 0], rel[:, 1]
             inside = cd <= rad
             half = np.where(inside, math.pi,
                             np.arcsin(np.minimum(rad / np.maximum(cd, 1e-12), 1.0)))
-            centre = np.arctan2(cdy, cdx) - psi - theta0
+            if cm is None:
+                centre = np.arctan2(cdy, cdx) - psi[0] - theta0
+            else:
+                mems.append(cm[ck])
+                centre = np.arctan2(cdy, cdx) - psi[mems[-1]] - theta0
             lo = np.ceil((centre - half) * inv_step).astype(np.intp)
             los.append(lo)
             his.append(np.minimum(np.floor((centre + half) * inv_step).astype(np.intp),
-                                  lo + n_rays - 1))
+                                  lo + (n_rays - 1)))
+            cq = cd ** 2 - rad ** 2
             n_circ = ck.size
-    n_seg = 0
     if seg_a is not None and len(seg_a):
-        ax, ay = seg_a[:, 0] - x, seg_a[:, 1] - y
-        bx, by = seg_b[:, 0] - x, seg_b[:, 1] - y
-        ex, ey = bx - ax, by - ay
-        mid = np.hypot(0.5 * (ax + bx), 0.5 * (ay + by))
-        sk = np.flatnonzero(mid - 0.5 * np.hypot(ex, ey) < max_range)
+        sm = _members(seg_member, len(seg_a), n, "seg_member")
+        xys = xy if sm is None else xy.take(sm, axis=0)
+        ra = seg_a - xys                                # endpoints relative to the own ship
+        rb = np.subtract(seg_b, xys, out=xys) if sm is not None else seg_b - xys
+        e = rb - ra
+        mc = ra + rb                                    # centre
+        mc *= 0.5
+        if len(mc) >= _PREFILTER_MIN:
+            # Superset of the exact test below (hypot(c) - hypot(e) / 2 < S_r), without
+            # hypot: |ex| + |ey| >= hypot(e), squares with a margin far above their rounding
+            # error (coordinates below 1e150). In place: fewer large temporaries.
+            sq = np.abs(e)
+            reach = sq[:, 0] + sq[:, 1]
+            reach *= 0.5
+            reach += max_range
+            reach *= 1.0 + 1e-9
+            reach += 1e-9
+            reach *= reach
+            np.multiply(mc, mc, out=sq)
+            d2 = sq[:, 0] + sq[:, 1]
+            sk = (d2 < reach).nonzero()[0]
+            mc, ec = mc.take(sk, axis=0), e.take(sk, axis=0)
+            sk = sk[(np.hypot(mc[:, 0], mc[:, 1]) - 0.5 * np.hypot(ec[:, 0], ec[:, 1])
+                     < max_range).nonzero()[0]]
+        else:
+            sk = (np.hypot(mc[:, 0], mc[:, 1]) - 0.5 * np.hypot(e[:, 0], e[:, 1])
+                  < max_range).nonzero()[0]
         if sk.size:
-            ax, ay, bx, by, ex, ey = ax[sk], ay[sk], bx[sk], by[sk], ex[sk], ey[sk]
-            ang_a = np.arctan2(ay, ax) - psi - theta0
+            if sk.size < len(seg_a):
+                ra, rb, e = ra.take(sk, axis=0), rb.take(sk, axis=0), e.take(sk, axis=0)
+            ax, ay, bx, by, ex, ey = ra[:, 0], ra[:, 1], rb[:, 0], rb[:, 1], e[:, 0], e[:, 1]
+            if sm is None:
+                ang_a = np.arctan2(ay, ax) - psi[0] - theta0
+            else:
+                mems.append(sm[sk])
+                ang_a = np.arctan2(ay, ax) - psi[mems[-1]] - theta0
             delta = np.arctan2(ax * by - ay * bx, ax * bx + ay * by)  # signed angle a -> b
             first = np.where(delta >= 0.0, ang_a, ang_a + delta)
             los.append(np.ceil(first * inv_step - 1e-9).astype(np.intp))
             his.append(np.floor((first + np.abs(delta)) * inv_step + 1e-9).astype(np.intp))
-            n_seg = sk.size
+            snum = ax * ey - ay * ex                      # cross(a, e)
     if not los:
-        return RayScan(dist, velocity, moving, static, target)
+        return result()
 
-    # 2. One expansion into (obstacle, ray) pairs for circles and segments together.
+    # 2. One expansion into (member, obstacle, ray) pairs for all members, circles and segments
+    # together; pairs are ordered by obstacle (circles first, as given), then ray.
     lo = los[0] if len(los) == 1 else np.concatenate(los)
     hi = his[0] if len(his) == 1 else np.concatenate(his)
-    owner, ray = _expand_pairs(lo, hi, n_rays)
-    if ray.size == 0:
-        return RayScan(dist, velocity, moving, static, target)
-    phi = theta0 + psi + ray * step
+    counts = hi - lo
+    counts += 1
+    np.maximum(counts, 0, out=counts)
+    ends = counts.cumsum()
+    total = int(ends[-1])
+    if total == 0:
+        return result()
+    owner = np.arange(len(lo)).repeat(counts)
+    ray = np.arange(total)
+    ray += (lo - (ends - counts))[owner]
+    ray %= n_rays
+    if mems:
+        pm = (mems[0] if len(mems) == 1 else np.concatenate(mems))[owner]  # pair member
+        phi = (theta0 + psi)[pm] + ray * step
+        key = pm * n_rays + ray                                             # flat (member, ray)
+    else:
+        phi = (theta0 + psi[0]) + ray * step
+        key = ray
     c, s = np.cos(phi), np.sin(phi)
-    t = np.full(ray.size, np.inf)
+    t = np.empty(total)
 
-    # 3. Analytic intersections.
-    is_circ = owner < n_circ
-    if n_circ:
-        ci = np.flatnonzero(is_circ)
-        o = owner[ci]
-        bproj = cdx[o] * c[ci] + cdy[o] * s[ci]
-        disc = bproj * bproj - (cd[o] ** 2 - rad[o] ** 2)
+    # 3. Analytic intersections; t = inf where a pair has no return within range. Circle pairs
+    # are the first ``split``.
+    split = int(ends[n_circ - 1]) if n_circ else 0
+    if split:
+        o = owner[:split]
+        bproj = cdx[o] * c[:split] + cdy[o] * s[:split]
+        disc = bproj * bproj - cq[o]
         tc = np.where(inside[o], 0.0, bproj - np.sqrt(np.maximum(disc, 0.0)))
-        t[ci] = np.where((disc >= 0.0) & (tc >= 0.0), tc, np.inf)
-    if n_seg:
-        si = np.flatnonzero(~is_circ) if n_circ else np.arange(ray.size)
-        o = owner[si] - n_circ
-        cs, ss = c[si], s[si]
-        exo, eyo, axo, ayo = ex[o], ey[o], ax[o], ay[o]
-        den = cs * eyo - ss * exo                        # cross(ray_dir, e)
+        t[:split] = np.where((disc >= 0.0) & (tc >= 0.0) & (tc < max_range), tc, np.inf)
+    if split < total:
+        o = owner[split:] - n_circ if n_circ else owner
+        cs, ss = c[split:], s[split:]
+        den = cs * ey[o] - ss * ex[o]                    # cross(ray_dir, e)
         with np.errstate(divide="ignore", invalid="ignore"):
-            ts = (axo * eyo - ayo * exo) / den           # cross(a, e) / cross(r, e)
-            us = (axo * ss - ayo * cs) / den             # cross(a, r) / cross(r, e)
-        ok = (np.abs(den) > 1e-12) & (ts >= 0.0) & (us >= -1e-9) & (us <= 1.0 + 1e-9)
-        t[si] = np.where(ok, ts, np.inf)
+            ts = snum[o] / den                           # cross(a, e) / cross(r, e)
+            us = (ax[o] * ss - ay[o] * cs) / den         # cross(a, r) / cross(r, e)
+        ok = ((np.abs(den) > 1e-12) & (ts >= 0.0) & (ts < max_range)
+              & (us >= -1e-9) & (us <= 1.0 + 1e-9))
+        t[split:] = np.where(ok, ts, np.inf)
 
-    # 4. Nearest return per ray; attributes from the winning pair.
-    hit = t < max_range
-    ray, t, owner = ray[hit], t[hit], owner[hit]
-    if ray.size == 0:
-        return RayScan(dist, velocity, moving, static, target)
-    np.minimum.at(dist, ray, t)
-    win = t <= dist[ray]
-    wr, wo = ray[win], owner[win]
-    seg_win = wo >= n_circ
-    static[wr[~seg_win]] = True
-    if n_seg and np.any(seg_win):
-        sr = wr[seg_win]
-        so = sk[wo[seg_win] - n_circ]
-        tgt = seg_target[so] if seg_target is not None else np.full(len(so), -1)
-        mv = tgt >= 0
-        static[sr[~mv]] = True
-        moving[sr[mv]] = True
-        target[sr[mv]] = tgt[mv]
-        if seg_velocity is not None:
-            velocity[sr[mv]] = seg_velocity[so[mv]]
-        static &= ~moving  # a ray tying between a static and a moving return counts as moving
-    return RayScan(dist, velocity, moving, static, target)
+    # 4. Nearest return per (member, ray). Target-ship attributes from the winning segment
+    # pairs: a tie between a static and a moving return counts as moving, among moving ones the
+    # last pair (in the member's own pair order) wins; every other return is static.
+    np.minimum.at(dist, key, t)
+    if split < total and seg_target is not None:
+        tseg = seg_target[sk]
+        if np.count_nonzero(tseg >= 0):
+            ks = key[split:]
+            win = (t[split:] <= dist[ks]).nonzero()[0]  # t = inf never wins
+            tw = tseg[o[win]]
+            mv = tw >= 0
+            kk = ks[win[mv]]
+            moving[kk] = True
+            target[kk] = tw[mv]
+            if seg_velocity is not None:
+                velocity[kk] = seg_velocity[sk[o[win[mv]]]]
+            return result(True)
+    return result()

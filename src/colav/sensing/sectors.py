@@ -89,7 +89,7 @@ def feasibility_pooling_reference(x, width: float, theta: float) -> float:
 
 
 class SectorPooler:
-    """Precomputed sector layout; pools a full ray scan in a few vectorised numpy calls.
+    """Precomputed sector layout; pools ray scans in a few vectorised numpy calls.
 
     Target ships (colav choice, ``SensorConfig.moving_pooling = "nearest"``): feasibility
     pooling answers "how far can I sail in this sector", which is right for static geometry
@@ -99,6 +99,11 @@ class SectorPooler:
     docs/sensing.md). A sector that returns a target ship therefore reports
     ``min(feasibility-pooled distance, nearest target-ship return)``; ``"feasibility"`` keeps
     the thesis's pooling for every return.
+
+    :meth:`pool_batch` and :meth:`velocities_batch` pool the scans of ``N`` own ships
+    ("members", one row each) at once; each row equals the one-member call bit for bit (every
+    step is per (member, sector) row or per (member, ray)). :meth:`pool` and
+    :meth:`velocities` are their one-member forms.
     """
 
     def __init__(self, n_rays: int, n_sectors: int, gamma_c: float, width: float,
@@ -116,69 +121,140 @@ class SectorPooler:
         bearings = -math.pi + (np.arange(n_rays) + 0.5) * self.theta
         self.centre = np.bincount(self.kappa, weights=bearings) / self.sizes
         self._x_open = self.width / self.theta
+        self._layouts: dict[int, tuple] = {}
+
+    def _layout(self, n: int):
+        """Flat layout of ``n`` members, cached per ``n``. Member ``m``'s ray ``r`` is the flat
+        ray ``m R + r`` and its sector ``k`` the row ``m D + k``. Returns ``rows (n D, n_max)``,
+        the flat rays of each row, padded with the row's first ray; ``real (n D, n_max)``, False
+        on padding; ``ray_row (n R,)``, the row of each flat ray; ``row_member (n D,)``;
+        ``row_centre (n D,)``, each row's centre bearing; ``all_rows``, ``arange(n D)``."""
+        lay = self._layouts.get(n)
+        if lay is None:
+            r, d = self.n_rays, self.n_sectors
+            m = np.arange(n)
+            first = np.where(self.pad, self.starts[:, None], self.index)
+            rows = (m[:, None, None] * r + first[None]).reshape(n * d, -1)
+            real = np.tile(~self.pad, (n, 1))
+            ray_row = (m[:, None] * d + self.kappa[None]).reshape(-1)
+            if len(self._layouts) >= 8:
+                self._layouts.clear()
+            lay = self._layouts[n] = (rows, real, ray_row, np.repeat(m, d),
+                                      np.tile(self.centre, n), np.arange(n * d))
+        return lay
 
     def pool(self, distance: np.ndarray, moving: np.ndarray | None = None) -> np.ndarray:
-        """Feasibility-pooled distance per sector ``(D,)`` [m].
+        """Feasibility-pooled distance per sector ``(D,)`` [m]: :meth:`pool_batch` of one scan.
 
         With ``moving`` (per-ray mask of target-ship returns) a sector that sees a target ship
         reports at most that ship's nearest return (see :class:`SectorPooler`).
         """
-        x = distance
-        pooled = self._feasibility(x)
-        if moving is not None and np.any(moving):
-            idx = np.flatnonzero(moving)
-            np.minimum.at(pooled, self.kappa[idx], x[idx])
+        moving = None if moving is None else np.asarray(moving)[None]
+        return self.pool_batch(np.asarray(distance)[None], moving)[0]
+
+    def pool_batch(self, distance: np.ndarray, moving: np.ndarray | None = None) -> np.ndarray:
+        """Feasibility-pooled distance per member and sector ``(N, D)`` [m] of the scans
+        ``distance (N, R)``; ``moving (N, R)`` as in :meth:`pool`."""
+        x = np.ascontiguousarray(distance, dtype=float)
+        n = x.shape[0]
+        lay = self._layout(n)
+        pooled = np.maximum.reduceat(x, self.starts, axis=1)
+        flat = pooled.reshape(-1)
+        x = x.reshape(-1)
+        self._feasibility(x, flat, n, lay)
+        if moving is not None:
+            idx = np.asarray(moving).reshape(-1).nonzero()[0]
+            if idx.size:
+                np.minimum.at(flat, lay[2][idx], x[idx])
         return pooled
 
-    def _feasibility(self, x: np.ndarray) -> np.ndarray:
-        pooled = np.maximum.reduceat(x, self.starts)
+    def _feasibility(self, x, pooled, n, lay) -> None:
+        """Feasibility pooling of the flat scans ``x (n R,)`` into the flat sector maxima
+        ``pooled (n D,)`` (in place)."""
+        rows, real, ray_row, _, _, all_rows = lay
         # A candidate with d = theta x > W always has an opening (even k = 0 gives d > W), so
         # only nearer ones are tested; the test uses the same product as the oracle.
-        hits = np.flatnonzero(self.theta * x <= self.width)
+        hits = (self.theta * x <= self.width).nonzero()[0]
         if hits.size == 0:
-            return pooled
-        xe = np.append(x, -np.inf)                 # sentinel for padding: never free
+            return
         # Quick accept: rays with no return are free for every candidate < S_r, so a run of K of
         # them is an opening of width (K + 1) d; candidates with (K + 1) d > W are decided.
-        nohit = xe[self.index] >= self.max_range
-        longest = _longest_run(nohit)
-        k = self.kappa[hits]
+        # Padding is never free.
+        k = ray_row[hits]                          # (member, sector) row of each candidate
+        if n <= 4:                                 # few rows: every row beats selecting some
+            nohit = x[rows] >= self.max_range
+            nohit &= real
+            longest = _longest_run(nohit)
+        else:                                      # only the rows that hold a candidate
+            need = np.zeros(len(all_rows), bool)
+            need[k] = True
+            sel = need.nonzero()[0]
+            nohit = x[rows[sel]] >= self.max_range
+            nohit &= real[sel]
+            longest = np.empty(len(all_rows), dtype=np.intp)
+            longest[sel] = _longest_run(nohit)
         xc = x[hits]
-        undecided = (longest[k] + 1.0) * (self.theta * xc) <= self.width
-        if not np.any(undecided):
-            return pooled
+        undecided = ((longest[k] + 1.0) * (self.theta * xc) <= self.width).nonzero()[0]
+        if undecided.size == 0:
+            return
         k, xc = k[undecided], xc[undecided]
-        free = xe[self.index[k]] > xc[:, None]     # (n_c, n_max); padding is never free
-        found = (_longest_run(free) + 1.0) * (self.theta * xc) > self.width
-        nf = ~found
-        if np.any(nf):
+        free = x[rows[k]] > xc[:, None]            # (n_c, n_max)
+        free &= real[k]
+        nf = ((_longest_run(free) + 1.0) * (self.theta * xc) <= self.width).nonzero()[0]
+        if nf.size:
             np.minimum.at(pooled, k[nf], xc[nf])
-        return pooled
 
     def velocities(self, psi: float, distance: np.ndarray, velocity: np.ndarray,
                    moving: np.ndarray) -> np.ndarray:
-        """Sector velocities ``(D, 2)`` as (v_x clockwise, v_y towards own ship) [m/s]."""
-        out = np.zeros((self.n_sectors, 2))
-        if not np.any(moving):
+        """Sector velocities ``(D, 2)`` as (v_x clockwise, v_y towards own ship) [m/s]:
+        :meth:`velocities_batch` of one scan."""
+        return self.velocities_batch((psi,), np.asarray(distance)[None],
+                                     np.asarray(velocity)[None], np.asarray(moving)[None])[0]
+
+    def velocities_batch(self, psi: np.ndarray, distance: np.ndarray, velocity: np.ndarray,
+                         moving: np.ndarray) -> np.ndarray:
+        """Sector velocities ``(N, D, 2)`` of the scans ``distance (N, R)``, ``velocity
+        (N, R, 2)``, ``moving (N, R)`` seen with headings ``psi (N,)``: per member and sector
+        the velocity of the obstacle returned by the sector's closest ray (the first one of
+        equal distance) if that is a target ship, else (0, 0)."""
+        moving = np.asarray(moving, dtype=bool)
+        n, d = moving.shape[0], self.n_sectors
+        out = np.zeros((n, d, 2))
+        mflat = moving.reshape(-1)
+        idx = mflat.nonzero()[0]
+        if idx.size == 0:
             return out
-        xe = np.append(distance, np.inf)
-        j = self.index[np.arange(self.n_sectors), np.argmin(xe[self.index], axis=1)]
-        sel = moving[j]
-        if not np.any(sel):
+        rows, _, ray_row, row_member, row_centre, all_rows = self._layout(n)
+        if n <= 4:                                 # few rows: every row beats selecting some
+            sel, g = all_rows, rows
+        else:                                      # only (member, sector) rows with a ship
+            need = np.zeros(len(all_rows), bool)
+            need[ray_row[idx]] = True
+            sel = need.nonzero()[0]
+            g = rows[sel]
+        # Closest ray, the first of equal distance (padding repeats the row's first ray).
+        j = g[all_rows[:len(sel)], np.asarray(distance, dtype=float).reshape(-1)[g].argmin(1)]
+        hit = mflat[j].nonzero()[0]
+        if hit.size == 0:
             return out
-        js = j[sel]
-        phi = self.centre[sel] + psi
+        sel, j = sel[hit], j[hit]
+        phi = row_centre[sel] + np.asarray(psi, dtype=float).reshape(-1)[row_member[sel]]
         c, s = np.cos(phi), np.sin(phi)
-        vn, ve = velocity[js, 0], velocity[js, 1]
-        out[sel, 0] = -vn * s + ve * c
-        out[sel, 1] = -(vn * c + ve * s)
+        vel = np.asarray(velocity, dtype=float).reshape(-1, 2)[j]
+        vn, ve = vel[:, 0], vel[:, 1]
+        flat = out.reshape(-1, 2)
+        flat[sel, 0] = -vn * s + ve * c
+        flat[sel, 1] = -(vn * c + ve * s)
         return out
 
 
 def _longest_run(mask: np.ndarray) -> np.ndarray:
     """Length of the longest run of True along the last axis, per row."""
-    cs = np.cumsum(mask, axis=-1)
-    return (cs - np.maximum.accumulate(np.where(mask, 0, cs), axis=-1)).max(axis=-1)
+    cs = mask.cumsum(axis=-1)
+    reset = np.where(mask, 0, cs)
+    np.maximum.accumulate(reset, axis=-1, out=reset)
+    cs -= reset
+    return cs.max(axis=-1)
 
 
 def feasibility_pooling(distance, n_sectors: int = 9, gamma_c: float = 10.0,
