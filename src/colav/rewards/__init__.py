@@ -6,10 +6,13 @@ see docs/rewards.md.
 
 from colav.rewards.base import (
     REWARDS,
+    BatchTerms,
+    BatchTransition,
     RewardConfig,
     RewardDesign,
     RewardTerms,
     Transition,
+    batch_transition_from,
     make_reward,
     path_reward,
 )
@@ -19,6 +22,6 @@ from colav.rewards.risk import RiskConfig, RiskReward
 REWARDS["qualitative"] = QualitativeReward
 REWARDS["risk"] = RiskReward
 
-__all__ = ["REWARDS", "QualitativeConfig", "QualitativeReward", "RewardConfig", "RewardDesign",
-           "RewardTerms", "RiskConfig", "RiskReward", "Transition", "make_reward",
-           "path_reward"]
+__all__ = ["REWARDS", "BatchTerms", "BatchTransition", "QualitativeConfig", "QualitativeReward",
+           "RewardConfig", "RewardDesign", "RewardTerms", "RiskConfig", "RiskReward", "Transition",
+           "batch_transition_from", "make_reward", "path_reward"]

@@ -6,6 +6,15 @@ collision flag) to named :class:`RewardTerms`. The env exposes the terms in
 ``info["reward_terms"]`` and feeds ``terms.lam`` (the weighting actually used) into the
 observation.
 
+Batches. :meth:`RewardDesign.terms_batch` maps a :class:`BatchTransition` of ``N`` env members
+(arrays with one row per member) to :class:`BatchTerms` with one array call per operation, no
+loop over members or ships (only the optional, stateful COLREG term loops over the members).
+It is the one implementation: :meth:`RewardDesign.terms` is ``terms_batch`` on the one-member
+batch :func:`batch_transition_from` ``(tr)``. Every reduction is per member and in the member's
+own order (ray sums run over the rays in ray order, ship sums over the detected ships in index
+order, both accumulated one term after the other), so member ``i`` of a batch equals that
+member evaluated alone, bit for bit.
+
 Shared path-following term (Eq. 3.4.3)
 
 .. math::
@@ -15,10 +24,11 @@ Shared path-following term (Eq. 3.4.3)
 
 from __future__ import annotations
 
-import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from typing import Any, NamedTuple
+
+import numpy as np
 
 from colav.config import ConfigError, check_range, override
 
@@ -97,16 +107,134 @@ class Transition(NamedTuple):
     sensor_range: float
 
 
-def path_reward(u: float, heading_error: float, cross_track_error: float,
-                cfg: RewardConfig) -> float:
-    """Eq. 3.4.3. ``u`` [m/s], ``heading_error`` [rad], ``cross_track_error`` [m]."""
+STATE_COLUMNS = ("x", "y", "psi", "u", "v", "r")
+"""Columns of :attr:`BatchTransition.prev` / :attr:`BatchTransition.state` (the fields of
+:class:`~colav.dynamics.cybership2.VesselState`: [m], [m], [rad], [m/s], [m/s], [rad/s])."""
+COL_X, COL_Y, COL_PSI, COL_U, COL_V, COL_R = range(6)
+"""Column indices of :data:`STATE_COLUMNS`."""
+
+
+class BatchTransition(NamedTuple):
+    """:class:`Transition` of ``N`` env members at once (read-only arrays, one row per member).
+
+    ``scan`` is any object with the :class:`~colav.sensing.rangefinder.RayScan` fields as
+    ``(N, R)`` arrays (``velocity`` ``(N, R, 2)``); its ``target`` indexes member ``i``'s ships,
+    i.e. the rows ``ship_offset[i]:ship_offset[i + 1]`` of ``ship_position`` / ``ship_velocity``.
+    """
+
+    prev: np.ndarray
+    """Own-ship state before the step ``(N, 6)``, columns :data:`STATE_COLUMNS`."""
+    action: np.ndarray
+    """Action ``(N, 2)``."""
+    state: np.ndarray
+    """Own-ship state after the step ``(N, 6)``, columns :data:`STATE_COLUMNS`."""
+    heading_error: np.ndarray
+    """Path heading error ``(N,)`` [rad]."""
+    cross_track_error: np.ndarray
+    """Cross-track error ``(N,)`` [m]."""
+    scan: Any
+    """Rangefinder scans: distance ``(N, R)`` [m], velocity ``(N, R, 2)`` [m/s], moving and
+    static ``(N, R)`` bool, target ``(N, R)`` member-local ship index (-1 none)."""
+    sector_distance: np.ndarray
+    """Pooled sector distances ``(N, D)`` [m]."""
+    sector_velocity: np.ndarray
+    """Sector velocities ``(N, D, 2)`` [m/s]."""
+    ship_position: np.ndarray
+    """Target-ship positions ``(S, 2)`` (north, east) [m] of all members, member by member."""
+    ship_velocity: np.ndarray
+    """Target-ship velocities ``(S, 2)`` (north, east) [m/s], rows as ``ship_position``."""
+    ship_offset: np.ndarray
+    """``(N + 1,)`` intp: member ``i``'s ships are rows ``ship_offset[i]:ship_offset[i + 1]``."""
+    collision: np.ndarray
+    """Collision flags ``(N,)`` bool."""
+    ray_angles: np.ndarray
+    """Body-frame ray bearings ``(R,)`` [rad], shared by the members."""
+    sensor_range: float
+    """Sensor range [m]."""
+    hull_length: np.ndarray
+    """Own hull length ``(N,)`` [m]."""
+    member_transition: Callable[[int], Transition]
+    """``i -> Transition`` of member ``i`` (built on demand; used by per-member terms only)."""
+
+
+class _ScanRows(NamedTuple):
+    """A one-member batch scan: views of a :class:`~colav.sensing.rangefinder.RayScan`."""
+
+    distance: np.ndarray
+    velocity: np.ndarray
+    moving: np.ndarray
+    static: np.ndarray
+    target: np.ndarray
+
+
+_NO_SECTORS = np.zeros((1, 0))
+_NO_SECTORS.flags.writeable = False
+_NO_SECTOR_VELOCITY = np.zeros((1, 0, 2))
+_NO_SECTOR_VELOCITY.flags.writeable = False
+
+
+def batch_transition_from(tr: Transition) -> BatchTransition:
+    """The one-member :class:`BatchTransition` of ``tr`` (views where possible, no copies of the
+    scan). ``sector_distance`` / ``sector_velocity`` may be None (then ``(1, 0)`` arrays)."""
+    scan = tr.scan
+    world = tr.world
+    ships = world.ships
+    pos = ships.position
+    sd, sv = tr.sector_distance, tr.sector_velocity
+    states = np.array((tr.prev_state, tr.state), float)
+    nav = np.array((tr.nav.heading_error, tr.nav.cross_track_error, world.hull_length), float)
+    return BatchTransition(
+        states[0:1], np.asarray(tr.action, float).reshape(1, -1), states[1:2], nav[0:1],
+        nav[1:2],
+        _ScanRows(scan.distance[None], scan.velocity[None], scan.moving[None],
+                  scan.static[None], scan.target[None]),
+        _NO_SECTORS if sd is None else np.asarray(sd)[None],
+        _NO_SECTOR_VELOCITY if sv is None else np.asarray(sv)[None],
+        pos, ships.velocity, np.array((0, len(pos)), np.intp),
+        np.array((tr.collision,), bool), tr.ray_angles, tr.sensor_range, nav[2:3],
+        lambda i: tr)
+
+
+class BatchTerms(NamedTuple):
+    """:class:`RewardTerms` of ``N`` members: every field an ``(N,)`` float array."""
+
+    path: np.ndarray
+    static: np.ndarray
+    dynamic: np.ndarray
+    existence: np.ndarray
+    collision: np.ndarray
+    lam: np.ndarray
+    total: np.ndarray
+    colreg: np.ndarray
+
+    def member(self, i: int) -> RewardTerms:
+        """Member ``i``'s :class:`RewardTerms` (python floats)."""
+        return RewardTerms._make([float(a[i]) for a in self])
+
+
+def path_reward(u, heading_error, cross_track_error, cfg: RewardConfig):
+    """Eq. 3.4.3. ``u`` [m/s], ``heading_error`` [rad], ``cross_track_error`` [m]; scalars or
+    arrays (numpy arithmetic, element by element)."""
     g = cfg.gamma_r
-    return ((u / cfg.u_max) * math.cos(heading_error) + g) * \
-        (math.exp(-cfg.gamma_e * abs(cross_track_error)) + g) - g * g
+    return _path_reward(u, heading_error, cross_track_error, cfg.u_max, g, -cfg.gamma_e, g * g)
+
+
+def _path_reward(u, heading_error, cross_track_error, u_max, g, neg_gamma_e, g2):
+    return ((u / u_max) * np.cos(heading_error) + g) * \
+        (np.exp(neg_gamma_e * np.abs(cross_track_error)) + g) - g2
+
+
+def _const(v: float) -> np.ndarray:
+    """A read-only 0-d float64 array: the same value as ``v`` in array arithmetic, without the
+    per-call conversion of a python float (a measurable share of the cost on short arrays)."""
+    a = np.array(v, float)
+    a.flags.writeable = False
+    return a
 
 
 class RewardDesign:
-    """Base class. Subclasses implement :meth:`colav_terms` returning (static, dynamic, lam)."""
+    """Base class. Subclasses implement :meth:`colav_terms_batch` returning (static, dynamic,
+    lam) arrays of shape ``(N,)``."""
 
     name = "base"
 
@@ -116,20 +244,47 @@ class RewardDesign:
             raise ConfigError(f"unknown reward options {sorted(kwargs)} for {self.name!r}; "
                               f"valid keys: config, colreg")
         self.colreg = _colreg_term(colreg)
+        cfg = self.config
+        self._path_constants = tuple(_const(v) for v in (
+            cfg.u_max, cfg.gamma_r, -cfg.gamma_e, cfg.gamma_r * cfg.gamma_r))
+        self._one, self._r_exists = _const(1.0), _const(cfg.r_exists)
 
-    def colav_terms(self, tr: Transition) -> tuple[float, float, float]:
+    def colav_terms_batch(self, bt: BatchTransition) -> tuple[np.ndarray, np.ndarray,
+                                                              np.ndarray]:
+        """(r_colav,stat, r_colav,dyn, lambda), each ``(N,)``."""
         raise NotImplementedError
 
+    def colav_terms(self, tr: Transition) -> tuple[float, float, float]:
+        """(r_colav,stat, r_colav,dyn, lambda) of one transition (:meth:`colav_terms_batch`)."""
+        stat, dyn, lam = self.colav_terms_batch(batch_transition_from(tr))
+        return float(stat[0]), float(dyn[0]), float(lam[0])
+
     def terms(self, tr: Transition) -> RewardTerms:
+        """The terms of one transition: :meth:`terms_batch` on the one-member batch."""
+        return self.terms_batch(batch_transition_from(tr)).member(0)
+
+    def terms_batch(self, bt: BatchTransition) -> BatchTerms:
+        """Eq. 3.4.1 for every member; a member in collision gets ``r_coll`` as its total (and
+        no existence term). The optional COLREG term (per-member state) is added last."""
         cfg = self.config
-        r_path = path_reward(tr.state.u, tr.nav.heading_error, tr.nav.cross_track_error, cfg)
-        r_stat, r_dyn, lam = self.colav_terms(tr)
-        r_col = self.colreg(tr) if self.colreg is not None else 0.0
-        if tr.collision:
-            return RewardTerms(r_path, r_stat, r_dyn, 0.0, cfg.r_collision, lam, cfg.r_collision,
-                               r_col)
-        total = lam * r_path + (1.0 - lam) * (r_stat + r_dyn) + cfg.r_exists  # Eq. 3.4.1
-        return RewardTerms(r_path, r_stat, r_dyn, cfg.r_exists, 0.0, lam, total + r_col, r_col)
+        coll = np.asarray(bt.collision, bool)
+        n = len(coll)
+        r_path = _path_reward(bt.state[:, COL_U], np.ascontiguousarray(bt.heading_error),
+                              bt.cross_track_error, *self._path_constants)
+        r_stat, r_dyn, lam = self.colav_terms_batch(bt)
+        r_col = np.zeros(n)
+        if self.colreg is not None:
+            for i in range(n):
+                r_col[i] = self.colreg(bt.member_transition(i), member=i)
+        total = lam * r_path + (self._one - lam) * (r_stat + r_dyn) + self._r_exists + r_col
+        existence = np.empty(n)                                                 # Eq. 3.4.1
+        existence.fill(cfg.r_exists)
+        collision = np.zeros(n)
+        if np.count_nonzero(coll):
+            total[coll] = cfg.r_collision
+            existence[coll] = 0.0
+            collision[coll] = cfg.r_collision
+        return BatchTerms(r_path, r_stat, r_dyn, existence, collision, lam, total, r_col)
 
 
 def as_config(cls, value, name: str):
@@ -158,8 +313,9 @@ class PathOnlyReward(RewardDesign):
 
     name = "path"
 
-    def colav_terms(self, tr: Transition) -> tuple[float, float, float]:
-        return 0.0, 0.0, self.config.lam
+    def colav_terms_batch(self, bt: BatchTransition):
+        n = len(bt.state)
+        return np.zeros(n), np.zeros(n), np.full(n, self.config.lam)
 
 
 REWARDS: dict[str, type[RewardDesign]] = {"path": PathOnlyReward}

@@ -38,11 +38,13 @@ The step reward gets :math:`r_{colreg} = -w_c \sum_k \mathrm{penalty}_k` added a
 
 The latch is the only state: it belongs to one :class:`~colav.world.world.World` and is cleared
 when a transition from another world (a new episode) arrives, so the term needs no reset hook.
+With a batch of env members each member's world has its own latch (kept per world object).
 """
 
 from __future__ import annotations
 
 import math
+import weakref
 from dataclasses import dataclass
 
 from colav.colregs import encounters as enc
@@ -136,22 +138,44 @@ def crossing_penalty(px, py, vo_n, vo_e, vt_n, vt_e, cfg: ColregTermConfig) -> f
 
 
 class ColregTerm:
-    """Callable ``term(tr) -> r_colreg <= 0`` for a :class:`~colav.rewards.base.Transition`."""
+    """Callable ``term(tr, member=0) -> r_colreg <= 0`` for a
+    :class:`~colav.rewards.base.Transition` of the env member ``member``.
+
+    The latch belongs to the transition's world: one per world object (held weakly, dropped
+    with the world), so the members of a batch, evaluated in any order or subset, each keep
+    their own; ``member`` only names the slot whose latest world :meth:`situations` reports.
+    """
 
     def __init__(self, cfg: ColregTermConfig):
         self.cfg = cfg
         self._preset = get_preset(cfg.preset)
-        self._world = None
-        self._latched: dict[int, str] = {}
+        self._latches: dict[int, tuple[object, dict[int, str]]] = {}
+        """id(world) -> (weak reference to the world, latched situation per ship index)."""
+        self._current: dict[int, int] = {}
+        """member slot -> id of the world it saw last."""
 
-    def situations(self) -> dict[int, str]:
-        """Latched situation per ship index (copy) of the current episode."""
-        return dict(self._latched)
+    def situations(self, member: int = 0) -> dict[int, str]:
+        """Latched situation per ship index (copy) of member ``member``'s current episode."""
+        entry = self._latches.get(self._current.get(member))
+        return dict(entry[1]) if entry is not None else {}
 
-    def __call__(self, tr) -> float:
+    def _latch(self, world, member: int) -> dict[int, str]:
+        key = id(world)
+        entry = self._latches.get(key)
+        if entry is None or entry[0]() is not world:
+            latches = self._latches
+            try:
+                ref = weakref.ref(world, lambda _, k=key: latches.pop(k, None))
+            except TypeError:         # a world stand-in without weak references: keep one per slot
+                latches.pop(self._current.get(member), None)
+                ref = (lambda w: lambda: w)(world)
+            entry = latches[key] = (ref, {})
+        self._current[member] = key
+        return entry[1]
+
+    def __call__(self, tr, member: int = 0) -> float:
         world = tr.world
-        if world is not self._world:
-            self._world, self._latched = world, {}
+        latched = self._latch(world, member)
         ships = world.ships
         n = len(ships)
         if n == 0:
@@ -167,7 +191,7 @@ class ColregTerm:
             px, py = float(pos[k, 0] - s.x), float(pos[k, 1] - s.y)
             vt_n, vt_e = float(vel[k, 0]), float(vel[k, 1])
             rng = math.hypot(px, py)
-            sit = self._latched.get(k)
+            sit = latched.get(k)
             if sit is None:
                 if rng > cfg.latch_range:
                     continue
@@ -175,7 +199,7 @@ class ColregTerm:
                 psi_ts = math.atan2(vt_e, vt_n) if u_ts > 1e-6 else 0.0
                 beta = enc.wrap(math.atan2(py, px) - s.psi)
                 alpha = enc.wrap(math.atan2(-py, -px) - psi_ts)
-                sit = self._latched[k] = enc.classify(beta, alpha, u_os, u_ts, self._preset)
+                sit = latched[k] = enc.classify(beta, alpha, u_os, u_ts, self._preset)
             if sit == enc.HEAD_ON:
                 if rng <= cfg.latch_range:
                     total += head_on_penalty(px, py, vt_n - vo_n, vt_e - vo_e, s.psi, cfg)

@@ -57,22 +57,29 @@ Weighting λ of Eq. 3.4.1 (the value fed to the observation)
     we use :attr:`colav.rewards.base.RewardConfig.lam` (0.5) so that the static term keeps the
     weight 1 − λ > 0 (with λ = 1 a ship alone among islands would not be penalised at all).
 
-The reward is stateless: everything is computed from the :class:`~colav.rewards.base.Transition`.
-All per-ray work is vectorised; the angle weights are computed once per design instance and
-ray count.
+The reward is stateless: everything is computed from the :class:`~colav.rewards.base.Transition`
+(or, for N env members at once, the :class:`~colav.rewards.base.BatchTransition`). All per-ray
+work is vectorised over the rays of all members; the ray sums of Eq. 3.4.5/3.4.9 are accumulated
+per member in ray order; the angle weights are computed once per design instance and ray count.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
 from colav.config import ConfigError
 from colav.geometry import wrap_angle
-from colav.rewards.base import RewardConfig, RewardDesign, Transition, as_config
+from colav.rewards.base import (
+    COL_PSI,
+    BatchTransition,
+    RewardConfig,
+    RewardDesign,
+    as_config,
+)
 
 
 @dataclass(frozen=True)
@@ -272,18 +279,64 @@ class _RayTables:
         self.cos, self.sin = np.cos(theta), np.sin(theta)
         w_s = static_weight(theta, cfg)
         w_d = dynamic_weight(theta, cfg)
-        # Eq. 3.4.5 / 3.4.9: alpha_x w_i / sum_N w, so the scan only needs a dot product.
+        # Eq. 3.4.5 / 3.4.9: alpha_x w_i / sum_N w, so the scan only needs a weighted sum. The
+        # coefficients are stored negated: the sums of the negated terms are the (<= 0) rewards.
         self.static_coef = cfg.alpha_x * w_s / w_s.sum()
         self.dynamic_coef = cfg.alpha_x * w_d / w_d.sum()
+        self.neg_static_coef = -self.static_coef
+        self.neg_dynamic_coef = -self.dynamic_coef
         sector = bearing_sector(theta, cfg)
         zv = _zeta_v_table(cfg) / cfg.velocity_unit
         self.zeta_x = _zeta_x_table(cfg)[sector]
         self.zeta_v_pos = zv[sector, 0]
         self.zeta_v_neg = zv[sector, 1]
+        self.zeta_v = np.stack([self.zeta_v_pos, self.zeta_v_neg])
+        """zeta_v / velocity_unit per ray, row 0 for v_y >= 0, row 1 for v_y < 0."""
+        self.gamma_lambda = np.array([cfg.gamma_lambda_pos, cfg.gamma_lambda_neg])
+        self.alpha_lambda = np.array([cfg.alpha_lambda_pos, cfg.alpha_lambda_neg])
+        # 0-d constants: the same values as the python floats, cheaper in short-array arithmetic
+        self.n_rays = np.array(len(theta), np.intp)
+        self.neg_gamma_x_stat = np.array(-cfg.gamma_x_stat)
+        self.zero, self.one = np.array(0.0), np.array(1.0)
+
+
+class TargetRays(NamedTuple):
+    """The rays returning a target ship, of all members, member by member in ray order."""
+
+    n: int
+    """Number of members N."""
+    member: np.ndarray
+    """Member of each such ray ``(P,)`` intp (non-decreasing)."""
+    ray: np.ndarray
+    """Ray index ``(P,)`` intp."""
+    flat: np.ndarray
+    """Index into the flattened ``(N, R)`` scan arrays ``(P,)`` intp."""
+    x: np.ndarray
+    """Distance x_i [m]."""
+    vy: np.ndarray
+    """v_y^i, the hit ship's velocity on the ray line, towards the own ship [m/s]."""
+    neg: np.ndarray
+    """1 where v_y^i < 0 (receding), else 0 (uint8)."""
+    lam: np.ndarray
+    """Prioritisation factor lambda_i (Eq. 3.4.10-3.4.12)."""
+    cos_psi: np.ndarray
+    """cos of the own heading per member ``(N,)``."""
+    sin_psi: np.ndarray
+    """sin of the own heading per member ``(N,)``."""
+
+    def min_lam(self, default: float) -> np.ndarray:
+        """Per member the smallest lambda_i, ``default`` for a member without such rays."""
+        out = np.empty(self.n)
+        out.fill(np.inf)
+        np.minimum.at(out, self.member, self.lam)
+        out[out == np.inf] = default
+        return out
 
 
 class ScanFeatures:
-    """Helpers shared by the qualitative and the risk design (static, dynamic term and lambda)."""
+    """Helpers shared by the qualitative and the risk design (static, dynamic term and lambda)
+    on batches of scans (``(N, R)`` arrays). The ray sums are accumulated per member in ray
+    order (``np.bincount``), so a member's result does not depend on the other members."""
 
     def __init__(self, cfg: QualitativeConfig):
         self.cfg = cfg
@@ -296,47 +349,41 @@ class ScanFeatures:
             t = self._tables[n] = _RayTables(theta, self.cfg)
         return t
 
-    def static(self, tab: _RayTables, scan) -> float:
-        """Eq. 3.4.5."""
+    def static(self, tab: _RayTables, scan) -> np.ndarray:
+        """Eq. 3.4.5 per member ``(N,)`` (0 without static returns)."""
         st = scan.static
-        if not st.any():
-            return 0.0
-        idx = np.flatnonzero(st)
-        e = np.exp(-self.cfg.gamma_x_stat * scan.distance[idx])
-        return -float(np.dot(tab.static_coef[idx], e))
+        flat = st.ravel().nonzero()[0]
+        e = np.exp(tab.neg_gamma_x_stat * scan.distance.ravel()[flat])
+        return np.bincount(flat // tab.n_rays, tab.neg_static_coef[flat % tab.n_rays] * e,
+                           len(st))
 
-    def target_rays(self, tab: _RayTables, scan, psi: float):
-        """Rays returning a target ship: (indices, x_i [m], v_y^i [m/s], v_y^i < 0, lambda_i).
-
-        None when no ray returns a target ship. lambda_i is Eq. 3.4.10-3.4.12.
-        """
-        idx = np.flatnonzero(scan.moving)
-        if idx.size == 0:
-            return None
-        x = scan.distance[idx]
-        vel = scan.velocity[idx]
-        c, s = math.cos(psi), math.sin(psi)
+    def target_rays(self, tab: _RayTables, scan, psi: np.ndarray) -> TargetRays:
+        """The rays returning a target ship with x_i, v_y^i and lambda_i (Eq. 3.4.10-3.4.12);
+        ``psi`` ``(N,)`` own headings [rad]."""
+        mv = scan.moving
+        flat = mv.ravel().nonzero()[0]
+        m = flat // tab.n_rays
+        r = flat % tab.n_rays
+        x = scan.distance.ravel()[flat]
+        vel = scan.velocity.reshape(-1, 2).take(flat, axis=0)
+        vn, ve = vel[:, 0], vel[:, 1]
+        psi = np.ascontiguousarray(psi)   # the same transcendental loop for any batch layout
+        cos_psi, sin_psi = np.cos(psi), np.sin(psi)
+        c, s = cos_psi[m], sin_psi[m]
         # v_y = -(v . e_i), e_i = (cos(psi + theta_i), sin(psi + theta_i)), via body components.
-        fwd = vel[:, 0] * c + vel[:, 1] * s
-        stb = vel[:, 1] * c - vel[:, 0] * s
-        vy = -(fwd * tab.cos[idx] + stb * tab.sin[idx])
-        neg = vy < 0.0
-        cfg = self.cfg
-        g = np.where(neg, cfg.gamma_lambda_neg, cfg.gamma_lambda_pos)
-        a = np.where(neg, cfg.alpha_lambda_neg, cfg.alpha_lambda_pos)
-        lam = 1.0 / (1.0 + np.exp(a - g * x))          # Eq. 3.4.10-3.4.12
-        return idx, x, vy, neg, lam
+        fwd = vn * c + ve * s
+        stb = ve * c - vn * s
+        vy = -(fwd * tab.cos[r] + stb * tab.sin[r])
+        neg = (vy < tab.zero).view(np.uint8)
+        lam = tab.one / (tab.one + np.exp(tab.alpha_lambda[neg] - tab.gamma_lambda[neg] * x))
+        return TargetRays(len(mv), m, r, flat, x, vy, neg, lam, cos_psi, sin_psi)
 
-    def dynamic(self, tab: _RayTables, scan, psi: float, rays=None) -> float:
-        """Eq. 3.4.9 (0 when no ray returns a target ship); ``rays`` = target_rays(...) if known."""
-        if rays is None:
-            rays = self.target_rays(tab, scan, psi)
-            if rays is None:
-                return 0.0
-        idx, x, vy, neg, lam = rays
-        zv = np.where(neg, tab.zeta_v_neg[idx], tab.zeta_v_pos[idx])
-        raw = np.exp((zv * vy - tab.zeta_x[idx]) * x)  # Eq. 3.4.7 / alpha_x in dynamic_coef
-        return -float(np.dot(tab.dynamic_coef[idx] * (1.0 - lam), raw))
+    def dynamic(self, tab: _RayTables, rays: TargetRays) -> np.ndarray:
+        """Eq. 3.4.9 per member ``(N,)`` (0 for a member without target-ship rays)."""
+        r = rays.ray
+        raw = np.exp((tab.zeta_v[rays.neg, r] * rays.vy - tab.zeta_x[r]) * rays.x)  # Eq. 3.4.7
+        return np.bincount(rays.member, tab.neg_dynamic_coef[r] * (tab.one - rays.lam) * raw,
+                           rays.n)
 
 
 class QualitativeReward(RewardDesign):
@@ -360,12 +407,8 @@ class QualitativeReward(RewardDesign):
         self.qualitative = as_config(QualitativeConfig, qualitative, "qualitative")
         self._features = ScanFeatures(self.qualitative)
 
-    def colav_terms(self, tr: Transition) -> tuple[float, float, float]:
+    def colav_terms_batch(self, bt: BatchTransition):
         f = self._features
-        tab = f.tables(tr.ray_angles)
-        scan = tr.scan
-        r_stat = f.static(tab, scan)
-        rays = f.target_rays(tab, scan, tr.state.psi)
-        if rays is None:
-            return r_stat, 0.0, self.config.lam
-        return r_stat, f.dynamic(tab, scan, tr.state.psi, rays), float(rays[4].min())
+        tab = f.tables(bt.ray_angles)
+        rays = f.target_rays(tab, bt.scan, bt.state[:, COL_PSI])
+        return f.static(tab, bt.scan), f.dynamic(tab, rays), rays.min_lam(self.config.lam)

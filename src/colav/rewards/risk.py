@@ -65,7 +65,19 @@ import numpy as np
 from colav.config import ConfigError
 from colav.geometry import NO_RELATIVE_MOTION, velocity_over_ground, wrap_angle
 from colav.geometry import cpa as geometry_cpa
-from colav.rewards.base import RewardConfig, RewardDesign, Transition, as_config
+from colav.rewards.base import (
+    COL_PSI,
+    COL_U,
+    COL_V,
+    COL_X,
+    COL_Y,
+    BatchTransition,
+    RewardConfig,
+    RewardDesign,
+    Transition,
+    _const,
+    as_config,
+)
 from colav.rewards.qualitative import QualitativeConfig, ScanFeatures
 from colav.sensing.rangefinder import SENSOR_RANGE
 
@@ -328,7 +340,7 @@ def ship_risk(own_xy, own_vel, own_psi: float, ts_xy, ts_vel, l_pp: float,
     uth = u_bearing(theta, cfg)
     ur = u_range(r, l_pp, cfg)
     # u_V (Eq. 3.5.12) with the ship's own speed as denominator, thresholded exactly like the
-    # scalar hot path (the rotated components can differ from it in the last bit).
+    # reward's pair CRI (_PairCRI; the rotated components can differ from it in the last bit).
     _, v_y = los_velocity(p, v_ts)
     sp = np.hypot(v_ts[:, 0], v_ts[:, 1])
     ok = (sp > _TINY) & (r > _TINY)
@@ -337,72 +349,84 @@ def ship_risk(own_xy, own_vel, own_psi: float, ts_xy, ts_vel, l_pp: float,
                           cri(ud, ut, uth, ur, uv, cfg))
 
 
-def _clip01(q: float) -> float:
-    return 0.0 if q < 0.0 else (1.0 if q > 1.0 else q)
-
-
-class _ScalarCRI:
-    """Scalar (``math``) evaluation of :func:`ship_risk`'s CRI for one ship: the env's hot path.
-
-    A handful of ships is detected per step; per-ship ``math`` is several times faster than
-    numpy on arrays of length 1-5. The tests check it against the vectorised functions.
-    """
+class _PairCRI:
+    """The CRI of :func:`ship_risk` (Eq. 3.5.4-3.5.13 with the corrections above) for flat arrays
+    of (own ship, target ship) pairs, without the intermediate components: the reward's path.
+    The tests check it against the vectorised membership functions."""
 
     def __init__(self, cfg: RiskConfig):
         self.cfg = cfg
-        self.d_l, self.d_u = cfg.d_l, cfg.d_u
-        self.pu, self.pl = math.radians(cfg.theta_pu), math.radians(cfg.theta_pl)
-        self.nu, self.nl = math.radians(cfg.theta_nu), math.radians(cfg.theta_nl)
+        k = _const
+        pu, pl = math.radians(cfg.theta_pu), math.radians(cfg.theta_pl)
+        nu, nl = math.radians(cfg.theta_nu), math.radians(cfg.theta_nl)
+        self.pu, self.p_span, self.nu, self.n_span = k(pu), k(pu - pl), k(nu), k(nu - nl)
+        self.d_l, self.d_u, self.d_span = k(cfg.d_l), k(cfg.d_u), k(cfg.d_u - cfg.d_l)
+        self.d_l2, self.d_u2 = k(cfg.d_l * cfg.d_l), k(cfg.d_u * cfg.d_u)
+        self.zero, self.one, self.tiny, self.still = k(0.0), k(1.0), k(_TINY), \
+            k(NO_RELATIVE_MOTION)
+        self.pi, self.two_pi = k(math.pi), k(2.0 * math.pi)
+        self.a_cpa, self.a_theta = k(cfg.alpha_cpa), k(cfg.alpha_theta)
+        self.a_r, self.neg_a_v = k(cfg.alpha_r), k(-cfg.alpha_v)
 
-    def __call__(self, px: float, py: float, vn: float, ve: float, on: float, oe: float,
-                 psi: float, r_l: float, r_u: float) -> float:
-        cfg = self.cfg
-        d_l, d_u = self.d_l, self.d_u
-        wn, we = vn - on, ve - oe
-        r = math.hypot(px, py)
-        vr2 = wn * wn + we * we
-        vr = math.sqrt(vr2)
-        # CPA (Eq. 2.2.12-2.2.13, colav.geometry.cpa inlined) and u_TCPA (Eq. 3.5.5/3.5.7,
-        # corrected); the same no-relative-motion threshold as colav.geometry.cpa
-        if vr2 <= NO_RELATIVE_MOTION:
-            dcpa, ut = r, 1.0
-        else:
-            tcpa = -(px * wn + py * we) / vr2
-            dcpa = abs(wn * py - we * px) / vr
-            if tcpa >= 0.0:
-                d2 = dcpa * dcpa
-                t_l = math.sqrt(d_l * d_l - d2) / vr if dcpa < d_l else 0.0
-                t_u = math.sqrt(d_u * d_u - d2) / vr if dcpa < d_u else 0.0
-                if tcpa <= t_l:
-                    ut = 1.0
-                elif tcpa >= t_u:
-                    ut = 0.0
-                else:
-                    q = (t_u - tcpa) / (t_u - t_l)
-                    ut = q * q
-            else:
-                q = _clip01(1.0 + tcpa * vr / d_l)          # (t_NL - |TCPA|) / t_NL
-                ut = q * q
-        q = _clip01((d_u - dcpa) / (d_u - d_l))              # Eq. 3.5.4
-        ud = q * q
-        th = wrap_angle(math.atan2(py, px) - psi)
-        if th >= 0.0:                                        # Eq. 3.5.11 (clip, then square)
-            q = _clip01((self.pu - th) / (self.pu - self.pl))
-        else:
-            q = _clip01((self.nu + th) / (self.nu - self.nl))
-        uth = q * q
-        q = _clip01((r_u - r) / (r_u - r_l))                 # Eq. 3.5.10 (R_U - R)
-        ur = q * q
-        sp = math.hypot(vn, ve)                              # Eq. 3.5.12
-        uv = -(vn * px + ve * py) / (r * sp) if sp > _TINY and r > _TINY else 0.0
-        g = math.sqrt(ud * ut)
-        val = (cfg.alpha_cpa * g + cfg.alpha_theta * uth + cfg.alpha_r * ur
-               + cfg.alpha_v * uv)                          # Eq. 3.5.13
-        if cfg.cpa_gate:
-            val *= g
-            if not cfg.gate_range:
-                val += cfg.alpha_r * ur * (1.0 - g)
-        return val if val > 0.0 else 0.0
+    def __call__(self, p, v_ts, v_os, psi, r_l, r_u) -> np.ndarray:
+        """CRI ``(K,)`` of ``K`` pairs: ``p`` = TS minus own position ``(2, K)`` (rows north,
+        east) [m], ``v_ts`` / ``v_os`` TS / own velocity ``(2, K)`` [m/s], own heading ``psi``
+        [rad] and the range bounds R_L, R_U [m] ``(K,)``. Every row is a contiguous array."""
+        zero, one = self.zero, self.one
+        mx, where = np.maximum, np.where
+        px, py = p
+        w = v_ts - v_os
+        pw, ww, vp = p * w, w * w, v_ts * p
+        r = np.hypot(px, py)
+        vr2 = ww[0] + ww[1]
+        # CPA (Eq. 2.2.12-2.2.13, colav.geometry.cpa): no relative motion at the same threshold
+        # gives DCPA = R and u_TCPA = 1; elsewhere the guards below only keep divisions finite.
+        # s = TCPA v_R = -p.w/|w| is the distance to the CPA along the relative track.
+        still = vr2 <= self.still
+        any_still = np.count_nonzero(still)
+        vr = np.sqrt(mx(vr2, self.still))
+        minus_s = (pw[0] + pw[1]) / vr
+        dcpa = np.abs(w[0] * py - w[1] * px) / vr
+        if any_still:
+            dcpa = where(still, r, dcpa)
+        d2 = dcpa * dcpa
+        # Rows: u_DCPA, u_TCPA, u_theta, u_R before clipping to [0, 1] and squaring.
+        q = np.empty((4, len(r)))
+        np.divide(self.d_u - dcpa, self.d_span, out=q[0])           # Eq. 3.5.4
+        # u_TCPA (Eq. 3.5.5/3.5.7, corrections 3 and 4) in distances along the relative track
+        # (times v_R): t_L v_R = sqrt(d_L^2 - DCPA^2) (0 for DCPA >= d_L), t_U v_R likewise;
+        # TCPA >= 0: 1 up to t_L, ((t_U - TCPA)/(t_U - t_L))^2, 0 from t_U (t_U = t_L only
+        # where DCPA >= d_U, i.e. u_DCPA = 0); TCPA < 0: ((t_NL - |TCPA|)/t_NL)^2 =
+        # (1 + TCPA v_R/d_L)^2 down to 0.
+        lo = np.sqrt(mx(self.d_l2 - d2, zero))
+        hi = np.sqrt(mx(self.d_u2 - d2, zero))
+        q[1] = where(minus_s <= zero, (hi + minus_s) / mx(hi - lo, self.tiny),
+                     one - minus_s / self.d_l)
+        th = (np.arctan2(py, px) - psi + self.pi) % self.two_pi - self.pi  # wrap_angle
+        q[2] = where(th >= zero, (self.pu - th) / self.p_span,  # Eq. 3.5.11 (clip, then square)
+                     (self.nu + th) / self.n_span)
+        np.divide(r_u - r, r_u - r_l, out=q[3])                      # Eq. 3.5.10 (R_U - R)
+        np.minimum(mx(q, zero, out=q), one, out=q)
+        np.multiply(q, q, out=q)
+        ud, ut, uth, ur = q
+        if any_still:
+            ut[still] = one
+        sp = np.hypot(v_ts[0], v_ts[1])                          # Eq. 3.5.12
+        bad = (sp <= self.tiny) | (r <= self.tiny)
+        den = r * sp
+        if np.count_nonzero(bad):
+            den[bad] = one
+        uv_neg = (vp[0] + vp[1]) / den                             # -u_V
+        if np.count_nonzero(bad):
+            uv_neg[bad] = zero
+        g = np.sqrt(ud * ut)
+        val = (self.a_cpa * g + self.a_theta * uth + self.a_r * ur
+               + self.neg_a_v * uv_neg)                              # Eq. 3.5.13
+        if self.cfg.cpa_gate:
+            val = val * g
+            if not self.cfg.gate_range:
+                val = val + self.a_r * ur * (one - g)
+        return mx(val, zero)
 
 
 # -- the design ---------------------------------------------------------------------------------
@@ -428,7 +452,8 @@ class RiskReward(RewardDesign):
         self.qualitative = as_config(QualitativeConfig, qualitative, "qualitative")
         self.risk = as_config(RiskConfig, risk, "risk")
         self._features = ScanFeatures(self.qualitative)
-        self._cri = _ScalarCRI(self.risk)
+        self._cri = _PairCRI(self.risk)
+        self._beta, self._zero = _const(self.risk.beta_cri), _const(0.0)
 
     def ship_risk(self, tr: Transition) -> tuple[np.ndarray, RiskComponents] | None:
         """(indices of the detected target ships, their :class:`RiskComponents`), or None."""
@@ -443,31 +468,40 @@ class RiskReward(RewardDesign):
                          ships.velocity[ids], l_pp, self.risk)
         return ids, comp
 
-    def colav_terms(self, tr: Transition) -> tuple[float, float, float]:
+    def colav_terms_batch(self, bt: BatchTransition):
         f = self._features
-        tab = f.tables(tr.ray_angles)
-        r_stat = f.static(tab, tr.scan)
-        scan = tr.scan
-        if not scan.moving.any():
-            return r_stat, 0.0, self.config.lam
-        s = tr.state
-        ships = tr.world.ships
-        l_pp = self.risk.l_pp if self.risk.l_pp is not None else float(tr.world.hull_length)
-        r_l, r_u = range_bounds(l_pp, self.risk)
-        c, sn = math.cos(s.psi), math.sin(s.psi)
-        on, oe = s.u * c - s.v * sn, s.u * sn + s.v * c
-        pos, vel = ships.position, ships.velocity
-        total = 0.0
-        for k in sorted(set(scan.target[scan.moving].tolist())):  # one CRI per detected ship
-            total += self._cri(pos[k, 0] - s.x, pos[k, 1] - s.y, vel[k, 0], vel[k, 1], on, oe,
-                               s.psi, r_l, r_u)
-        r_dyn = -self.risk.beta_cri * total                  # Eq. 3.5.3
-        rays = None
-        if self.risk.lam_source == "fixed":
-            lam = self.config.lam
+        tab = f.tables(bt.ray_angles)
+        scan = bt.scan
+        st = bt.state
+        rays = f.target_rays(tab, scan, st[:, COL_PSI])
+        n, m = rays.n, rays.member
+        risk = self.risk
+        # One CRI per detected (member, ship) pair: the ship rows hit by a target-ship ray, in
+        # ascending row order (= per member, in ship index order).
+        off = bt.ship_offset
+        hit = np.zeros(len(bt.ship_position), bool)
+        hit[off[m] + scan.target.ravel()[rays.flat]] = True
+        rows = hit.nonzero()[0]
+        pm = np.searchsorted(off[1:], rows, side="right")     # the member of each pair
+        k = len(rows)
+        own = st.take(pm, axis=0).T.copy()                    # rows x, y, psi, u, v, r
+        p = np.empty((2, k))
+        np.subtract(bt.ship_position.take(rows, axis=0).T, own[COL_X:COL_Y + 1], out=p)
+        v_ts = bt.ship_velocity.take(rows, axis=0).T.copy()
+        c, sn = rays.cos_psi[pm], rays.sin_psi[pm]
+        u, v = own[COL_U], own[COL_V]
+        v_os = np.empty((2, k))                               # velocity_over_ground
+        np.subtract(u * c, v * sn, out=v_os[0])
+        np.add(u * sn, v * c, out=v_os[1])
+        l_pp = risk.l_pp if risk.l_pp is not None else bt.hull_length[pm]
+        r_l, r_u = range_bounds(l_pp, risk)
+        cri_k = self._cri(p, v_ts, v_os, own[COL_PSI], r_l, r_u)
+        r_dyn = self._zero - np.bincount(pm, cri_k, n) * self._beta  # Eq. 3.5.3
+        if risk.lam_source == "fixed":
+            lam = np.empty(n)
+            lam.fill(self.config.lam)
         else:
-            rays = f.target_rays(tab, scan, s.psi)
-            lam = float(rays[4].min())
-        if self.risk.proximity > 0.0:                        # colav option (RiskConfig.proximity)
-            r_dyn += self.risk.proximity * f.dynamic(tab, scan, s.psi, rays)
-        return r_stat, r_dyn, lam
+            lam = rays.min_lam(self.config.lam)
+        if risk.proximity > 0.0:                             # colav option (RiskConfig.proximity)
+            r_dyn = r_dyn + risk.proximity * f.dynamic(tab, rays)
+        return f.static(tab, scan), r_dyn, lam
