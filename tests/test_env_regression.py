@@ -2,9 +2,14 @@
 
 The shipped agents' acceptance figures depend on the default envs, so refactoring the config
 tree, the scenarios or the registration must not change a single bit of what they produce. The
-hashes below were recorded with the code *before* the config-tree refactor (issue 16) by
-running this file as a script (``python tests/test_env_regression.py``); a deliberate change of
-the default behaviour must update them and say so in the commit.
+hashes below are recorded by running this file as a script (``python
+tests/test_env_regression.py``); a deliberate change of the default behaviour must update them
+and say so in the commit. They were recorded before the config-tree refactor (issue 16) and
+again with the batched core (issue [2.3]), which changed the last bits only: the goal distance
+is numpy's ``hypot`` (not Python's ``math.hypot``), the reward's ray sums are per-member sums in
+ray order (not a BLAS ``dot``) and the risk CRI is computed in array form; the largest change of
+any observation, reward or info value over the 16 rollouts was 1.4e-14, with the same steps,
+terminations and truncations (measured against commit f7e579a).
 
 Each fingerprint covers a fixed-seed rollout with fixed (or fixed pseudo-random) actions:
 every observation (float32 bytes), reward, terminated/truncated flag and the scalar info
@@ -54,37 +59,37 @@ def fingerprint(env_id: str, seed: int, n: int, action=None) -> tuple[str, int, 
 
 CASES = {
     # (env id, seed, max steps, fixed action or None for random):
-    #     (hash, steps, terminated, truncated), recorded before the issue-16 refactor
+    #     (hash, steps, terminated, truncated), recorded with the batched core (issue [2.3])
     ('colav/MovingObstacles-v0', 3, 300, None):
-        ('55149bacd535f43abacd', 300, False, False),
+        ('b33b46f52e9c78d5267e', 300, False, False),
     ('colav/HeadOn-v0', 3, 300, None):
-        ('efe7bdfb0cba7c0203a5', 300, False, False),
+        ('b3cebd4edd42758af467', 300, False, False),
     ('colav/CrossingPort-v0', 3, 300, None):
-        ('b38693b80a8b912f8359', 300, False, False),
+        ('3c634f142d00cb43c828', 300, False, False),
     ('colav/CrossingStarboard-v0', 5, 200, None):
         ('acc0f1bacb36c17f7add', 200, False, False),
     ('colav/Overtaking-v0', 5, 200, None):
         ('1f1146890513ec65a200', 200, False, False),
     ('colav/Overtaken-v0', 5, 200, None):
-        ('b0a16bb8b9a1585cac87', 200, False, False),
+        ('4b604e3d55d713e0b9dd', 200, False, False),
     ('colav/Curriculum-v0', 4, 300, None):
-        ('3deb096ce9f04d415063', 300, False, False),
+        ('dbfbec81d578acbd6a33', 300, False, False),
     ('colav/Froan-v0', 2, 150, None):
-        ('d9b30b1dba437978e9fb', 150, False, False),
+        ('2e1f4db077d21508370a', 150, False, False),
     ('colav/Trondheim-v0', 2, 150, None):
-        ('78e97ad54f5327881e3b', 150, False, False),
+        ('33bc810e497f5c7e463f', 150, False, False),
     ('colav/OrlandAgdenes-v0', 2, 150, None):
-        ('01a8cf1059c02d394aff', 150, False, False),
+        ('923b372819f899bcc439', 150, False, False),
     ('colav/GoteborgReplay-v0', 2, 150, None):
         ('6e9fc6e505756950703b', 150, False, False),
     ('colav/HeadOn-v0', 0, 5000, (0.0, 1.0)):
-        ('70ac60ebdc876f9b26c5', 1500, False, True),
+        ('f9d8f738c11d43a0c202', 1500, False, True),
     ('colav/CrossingPort-v0', 1, 5000, (0.3, 1.0)):
         ('9ed23ffe586376a987a8', 1500, False, True),
     ('colav/HeadOn-v0', 2, 5000, (1.0, 0.0)):
-        ('0a42ecfd02ac0ca075fc', 290, True, False),
+        ('932427e9da8c76e581e9', 290, True, False),
     ('colav/CrossingStarboard-v0', 2, 5000, (1.0, 0.0)):
-        ('00da4caff19542bb9938', 129, True, False),
+        ('a15b2cd694e3e1b3f8f7', 129, True, False),
     ('colav/MovingObstacles-v0', 1, 5000, (0.0, 0.0)):
         ('4623992f59e39285cff5', 2000, False, True),
 }

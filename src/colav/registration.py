@@ -9,7 +9,9 @@ of scenarios or ids is a view of it: :data:`ENV_IDS` and :data:`SCENARIO_OF` her
 ``colav evaluate --scenario`` and ``colav colreg-test --scenarios``, and the table in
 ``docs/environment.md`` (a test checks that it lists exactly these ids).
 
-Each id is :class:`colav.envs.colav_env.ColavEnv` on one scenario name. The name fixes what
+Each id is :class:`colav.envs.colav_env.ColavEnv` on one scenario name, and its
+``vector_entry_point`` is :class:`colav.envs.vector_env.ColavVectorEnv` (N members stepped by the
+batched core) on the same name. The name fixes what
 makes the id (an encounter id fixes ``encounter``); ``gym.make(id, scenario_options={...})`` adds
 to that, and every other keyword of ``gym.make`` goes to :class:`~colav.envs.colav_env.ColavEnv`.
 
@@ -29,6 +31,9 @@ import importlib
 from dataclasses import dataclass, field
 
 ENTRY_POINT = "colav.envs.colav_env:ColavEnv"
+VECTOR_ENTRY_POINT = "colav.envs.vector_env:make_vector_env"
+"""Every id's ``vector_entry_point``: ``gymnasium.make_vec(id, num_envs=N)`` gives the batched
+:class:`colav.envs.vector_env.ColavVectorEnv`."""
 
 KINDS = ("training", "encounter", "coastal", "replay")
 """Kinds of scenario: the training distributions, the COLREG encounters (thesis §4.1.2), the
@@ -149,4 +154,5 @@ def register_envs() -> None:
     for env_id, spec in ENV_IDS.items():
         if env_id not in gym.registry:
             gym.register(id=env_id, entry_point=spec["entry_point"],
+                         vector_entry_point=VECTOR_ENTRY_POINT,
                          kwargs=dict(spec["kwargs"]), max_episode_steps=None)

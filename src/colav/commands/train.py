@@ -73,9 +73,12 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                         "extends the run")
     p.add_argument("--n-envs", type=_positive_int, default=None,
                    help="parallel envs (default: set's)")
-    p.add_argument("--vec-env", default="auto", choices=["auto", "grouped", "subproc", "dummy"],
-                   help="vectorisation: grouped = one worker process per core running several "
-                        "envs; subproc = SB3 SubprocVecEnv; dummy = in-process")
+    p.add_argument("--vec-env", default="auto",
+                   choices=["auto", "native", "grouped", "subproc", "dummy"],
+                   help="vectorisation: native (= auto) = colav's batched vector env, all envs "
+                        "in one set of array calls; grouped = single envs in one worker "
+                        "process per core; subproc = SB3 SubprocVecEnv; dummy = single envs "
+                        "in-process")
     p.add_argument("--checkpoint-freq", type=_positive_int, default=50_000,
                    help="checkpoint every N env steps")
     p.add_argument("--stop-rule", action="store_true",

@@ -72,7 +72,6 @@ Version History
 from __future__ import annotations
 
 import dataclasses
-import math
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
@@ -83,7 +82,7 @@ import numpy as np
 from colav.config import ConfigError, check_range, override, to_dict
 from colav.dynamics.cybership2 import VesselConfig, VesselModel
 from colav.envs.scenarios import TrafficConfig, scenario_class
-from colav.guidance.path_following import navigate
+from colav.guidance.path_following import NavFeatures
 from colav.rewards.base import (
     REWARDS,
     RewardConfig,
@@ -91,8 +90,9 @@ from colav.rewards.base import (
     Transition,
     make_reward,
 )
-from colav.sensing.pipeline import make_pooler, sector_features, sense
+from colav.sensing.pipeline import make_pooler
 from colav.sensing.rangefinder import SensorConfig, ray_angles
+from colav.sim.batch import BatchSim, _nav_row
 
 MAX_SUBSTEPS = 1000
 """Most integrator steps per env step (``step_dt / vessel.sim_dt``) [-]: beyond it one step
@@ -265,8 +265,11 @@ class ColavEnv(gym.Env):
         self.observation_space = gym.spaces.Box(low, high, dtype=np.float32)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (2,), dtype=np.float32)
         self._low, self._high = low.astype(np.float64), high.astype(np.float64)
-        self.world = None
+        # The env is the batched core with one member: one pipeline (colav.sim.batch).
+        self.sim = BatchSim(1, self.scenario, self.reward_fn, cfg, self.model, self.pooler,
+                            (self._low, self._high))
         self._ended: str | None = None
+        self._started = False
         self._renderer = None
         self._last_info: dict = {}
         self._prev_info: dict = {}
@@ -274,50 +277,78 @@ class ColavEnv(gym.Env):
     # -- API ------------------------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
-        self.world = self.scenario.build(self.np_random, self.config)
-        self.steps = 0
+        sim = self.sim
+        sim.reset_member(0, self.np_random)
+        self._started = True
         self._ended = None
-        w = self.world
-        self.nav = navigate(w.path, w.own.x, w.own.y, w.own.psi, None, self.config.lookahead)
-        self._sense()
-        collision = w.collision()
-        terms = self.reward_fn.terms(self._transition(w.own, np.zeros(2), collision))
-        self.last_terms = terms
-        return self._render_hook((self._observation(terms.lam), self._info(collision, terms)))
+        ev = sim.evaluate(_ROW0, sim.X.copy(), _ZERO_ACTION)
+        return self._render_hook((ev.obs[0], self._info(ev)))
 
     def step(self, action):
-        if self.world is None:
+        if not self._started:
             raise RuntimeError("call reset() before step()")
         if self._ended is not None:
             raise RuntimeError(f"the episode has ended ({self._ended} after {self.steps} "
                                f"steps); call reset() before step()")
-        a = np.asarray(action, dtype=np.float64)
-        if a.shape != (2,):
-            raise ValueError(f"action must have shape (2,), got {a.shape}")
-        if not np.all(np.isfinite(a)):
-            raise ValueError(f"action must be finite, got {a.tolist()}")
-        if np.any(np.abs(a) > 1.0 + 1e-6):
-            raise ValueError(f"action must lie in [-1, 1]^2, got {a.tolist()}")
-        cfg = self.config
-        w = self.world
-        prev = w.own
-        w.own = self.model.step(prev, a, cfg.step_dt)
-        w.time += cfg.step_dt
-        w.ships.set_time(w.time)
-        self.steps += 1
-        self.nav = navigate(w.path, w.own.x, w.own.y, w.own.psi, self.nav.s, cfg.lookahead,
-                            cfg.projection_window)
-        self._sense()
-        collision = w.collision()
-        terms = self.reward_fn.terms(self._transition(prev, a, collision))
-        self.last_terms = terms
-        reached = self._reached_goal()
-        terminated = bool(collision or reached)
-        truncated = self.steps >= cfg.max_episode_steps
+        a = check_actions(action, 1, single=True)
+        sim = self.sim
+        sim.refresh(0)  # parts of the World replaced by the user since the last step
+        prev = sim.advance(a)
+        ev = sim.evaluate(_ROW0, prev, a)
+        sim.world(0)  # the World object stays current for whoever holds it (records, wrappers)
+        collision, reached = bool(ev.collision[0]), bool(ev.reached[0])
+        terminated = collision or reached
+        truncated = bool(sim.steps[0] >= self.config.max_episode_steps)
         if terminated or truncated:
             self._ended = "terminated" if terminated else "truncated"
-        return self._render_hook((self._observation(terms.lam), float(terms.total), terminated,
-                                  truncated, self._info(collision, terms, reached)))
+        return self._render_hook((ev.obs[0], float(ev.terms.total[0]), terminated, truncated,
+                                  self._info(ev)))
+
+    # -- the member's state (views of the core's arrays) -------------------------------------
+    @property
+    def world(self):
+        """The episode's :class:`~colav.world.world.World`, kept up to date after every step
+        (None before reset)."""
+        return self.sim.worlds[0] if self._started else None
+
+    @property
+    def steps(self) -> int:
+        """Steps taken in this episode."""
+        return int(self.sim.steps[0])
+
+    @property
+    def nav(self) -> NavFeatures:
+        """Navigation features after the last reset/step."""
+        return _nav_row(self.sim.last.nav, 0)
+
+    @property
+    def _sensing(self):
+        return self.sim.last.sensing.member(0)
+
+    @property
+    def scan(self):
+        """The last :class:`~colav.sensing.rangefinder.RayScan`."""
+        return self.sim.last.sensing.scan.member(0)
+
+    @property
+    def sector_distance(self) -> np.ndarray:
+        return self.sim.last.sensing.sector_distance[0]
+
+    @property
+    def sector_velocity(self) -> np.ndarray:
+        return self.sim.last.sensing.sector_velocity[0]
+
+    @property
+    def last_terms(self):
+        """The last step's :class:`~colav.rewards.base.RewardTerms`."""
+        return self.sim.last.terms.member(0)
+
+    def _transition(self, prev, action, collision) -> Transition:
+        """The last evaluation as a :class:`~colav.rewards.base.Transition` (with ``prev``,
+        ``action`` and ``collision`` as given)."""
+        return Transition(prev, action, self.world.own, self.nav, self.scan,
+                          self.sector_distance, self.sector_velocity, self.world, collision,
+                          self.ray_angles, self.config.sensor.range)
 
     # -- configuration --------------------------------------------------------------------------
     def config_dict(self) -> dict[str, Any]:
@@ -355,7 +386,7 @@ class ColavEnv(gym.Env):
     # -- rendering (colav.rendering reads snapshots only; pygame is imported lazily) -----------
     def snapshot(self):
         """Frozen, read-only :class:`~colav.world.snapshot.WorldSnapshot` of the current state."""
-        if self.world is None:
+        if not self._started:
             raise RuntimeError("call reset() before snapshot()")
         from colav.world.snapshot import map_attribution, take_snapshot
 
@@ -376,7 +407,7 @@ class ColavEnv(gym.Env):
             gym.logger.warn("render() called without a render_mode; pass render_mode="
                             "'human' or 'rgb_array' to gym.make")
             return None
-        if self.world is None:
+        if not self._started:
             raise RuntimeError("call reset() before render()")
         if self._renderer is None:
             from colav.rendering.renderer2d import Renderer2D
@@ -397,49 +428,46 @@ class ColavEnv(gym.Env):
         return result
 
     # -- internals ------------------------------------------------------------------------------
-    def _sense(self) -> None:
-        w, o = self.world, self.world.own
-        reading = sense(self.config.sensor, self.pooler, o.x, o.y, o.psi, w.ships, w.circles,
-                        w.polygons)
-        self.scan = reading.scan
-        self.sector_distance = reading.sector_distance
-        self.sector_velocity = reading.sector_velocity
-        self._sensing = reading
-
-    def _transition(self, prev, action, collision) -> Transition:
-        return Transition(prev, action, self.world.own, self.nav, self.scan,
-                          self.sector_distance, self.sector_velocity, self.world, collision,
-                          self.ray_angles, self.config.sensor.range)
-
-    def _reached_goal(self) -> bool:
-        return self.nav.goal_distance <= self.config.goal_radius
-
-    def _observation(self, lam: float) -> np.ndarray:
-        cfg, o, nav = self.config, self.world.own, self.nav
-        sc = cfg.sensor
-        obs = np.empty(len(self.feature_names))
-        obs[0] = o.u / cfg.u_max
-        obs[1] = o.v / cfg.u_max
-        obs[2] = o.r / cfg.yaw_rate_scale
-        obs[3] = nav.cross_track_error / cfg.cte_scale
-        obs[4] = nav.heading_error / math.pi
-        obs[5] = nav.lookahead_heading_error / math.pi
-        obs[6:-1] = sector_features(self._sensing, sc, clip=False)  # clipped below
-        obs[-1] = lam
-        np.clip(obs, self._low, self._high, out=obs)
-        return obs.astype(np.float32)
-
-    def _info(self, collision: bool, terms, reached: bool = False) -> dict:
-        nav = self.nav
+    def _info(self, ev) -> dict:
+        nav = ev.nav
         return {
-            "collision": bool(collision),
-            "reached_goal": bool(reached),
-            "progress": nav.progress,
-            "cross_track_error": nav.cross_track_error,
-            "goal_distance": nav.goal_distance,
-            "reward_terms": terms.as_dict(),
-            "time": self.world.time,
+            "collision": bool(ev.collision[0]),
+            "reached_goal": bool(ev.reached[0]),
+            "progress": float(nav.progress[0]),
+            "cross_track_error": float(nav.cross_track_error[0]),
+            "goal_distance": float(nav.goal_distance[0]),
+            "reward_terms": ev.terms.member(0).as_dict(),
+            "time": float(self.sim.time[0]),
         }
+
+
+_ROW0 = np.zeros(1, np.intp)
+_ZERO_ACTION = np.zeros((1, 2))
+
+
+def check_actions(action, n: int, single: bool = False) -> np.ndarray:
+    """``action`` as a float64 ``(n, 2)`` array; ``ValueError`` naming the member (the env
+    member index of a batched env) if it has the wrong shape, is not finite or leaves the box
+    [-1, 1]^2 (the state is left untouched)."""
+    a = np.asarray(action, dtype=np.float64)
+    if single:
+        if a.shape != (2,):
+            raise ValueError(f"action must have shape (2,), got {a.shape}")
+        a = a[None, :]
+    elif a.shape != (n, 2):
+        raise ValueError(f"actions must have shape ({n}, 2) (one row per env member), got "
+                         f"{a.shape}")
+    bad = ~np.all(np.isfinite(a), axis=1)
+    if bad.any():
+        i = int(np.flatnonzero(bad)[0])
+        where = "" if single else f"env member {i}: "
+        raise ValueError(f"{where}action must be finite, got {a[i].tolist()}")
+    out = np.any(np.abs(a) > 1.0 + 1e-6, axis=1)
+    if out.any():
+        i = int(np.flatnonzero(out)[0])
+        where = "" if single else f"env member {i}: "
+        raise ValueError(f"{where}action must lie in [-1, 1]^2, got {a[i].tolist()}")
+    return a
 
 
 def _reward_name(fn: RewardDesign) -> str:

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from colav import kernels
 from colav.geometry import wrap_angle
 
 
@@ -68,28 +69,22 @@ def _locate(t: PathTables, rows, s):
     return i, f - i
 
 
-def positions(t: PathTables, rows, s):
-    """Path points (north, east) at arc lengths ``s`` of the paths ``rows``."""
+def interpolate(t: PathTables, rows, s):
+    """Path point (north, east) and tangent angle alpha_p [rad] (wrapped to [-pi, pi)) at arc
+    lengths ``s`` of the paths ``rows`` (:meth:`colav.world.path.Path.position` and
+    :meth:`~colav.world.path.Path.angle`, elementwise)."""
     i, w = _locate(t, rows, s)
-    xt, yt = t.x[rows], t.y[rows]
-    x0 = np.take_along_axis(xt, i[:, None], 1)[:, 0]
-    x1 = np.take_along_axis(xt, i[:, None] + 1, 1)[:, 0]
-    y0 = np.take_along_axis(yt, i[:, None], 1)[:, 0]
-    y1 = np.take_along_axis(yt, i[:, None] + 1, 1)[:, 0]
-    return x0 + w * (x1 - x0), y0 + w * (y1 - y0)
-
-
-def angles(t: PathTables, rows, s):
-    """Tangent angles alpha_p [rad] at arc lengths ``s``, wrapped to [-pi, pi)."""
-    i, w = _locate(t, rows, s)
-    at = t.a[rows]
-    a0 = np.take_along_axis(at, i[:, None], 1)[:, 0]
-    a1 = np.take_along_axis(at, i[:, None] + 1, 1)[:, 0]
-    return wrap_angle(a0 + w * (a1 - a0))
+    f = rows * t.x.shape[1] + i
+    g = f + 1
+    xt, yt, at = t.x.reshape(-1), t.y.reshape(-1), t.a.reshape(-1)
+    x0, y0, a0 = xt.take(f), yt.take(f), at.take(f)
+    return (x0 + w * (xt.take(g) - x0), y0 + w * (yt.take(g) - y0),
+            wrap_angle(a0 + w * (at.take(g) - a0)))
 
 
 def closest(t: PathTables, rows, x, y, s_prev=None, window: float = 300.0):
-    """Arc length of the closest table point (Eq. 2.2.7), refined on the adjacent segments.
+    """Arc length of the closest table point (Eq. 2.2.7), refined on the adjacent segments
+    (:meth:`colav.world.path.Path.closest`, elementwise).
 
     ``s_prev`` None searches each whole path; otherwise ``[s_prev - window, s_prev + window]``.
     """
@@ -101,31 +96,46 @@ def closest(t: PathTables, rows, x, y, s_prev=None, window: float = 300.0):
     else:
         i0 = np.maximum(0, ((s_prev - window) / ds).astype(np.intp))
         i1 = np.minimum(last, ((s_prev + window) / ds).astype(np.intp) + 1)
-    width = int((i1 - i0).max()) + 1
-    idx = np.minimum(i0[:, None] + np.arange(width)[None, :], i1[:, None])
-    xt, yt = t.x[rows], t.y[rows]
-    xs = np.take_along_axis(xt, idx, 1)
-    ys = np.take_along_axis(yt, idx, 1)
-    k = np.argmin((xs - x[:, None]) ** 2 + (ys - y[:, None]) ** 2, axis=1) + i0
-    best_s = k * ds
-    best_d = np.full(len(rows), np.inf)
-    for j in (k - 1, k):
-        ok = (j >= 0) & (j < last)
-        jj = np.clip(j, 0, np.maximum(last - 1, 0))
-        ax = np.take_along_axis(xt, jj[:, None], 1)[:, 0]
-        ay = np.take_along_axis(yt, jj[:, None], 1)[:, 0]
-        ex = np.take_along_axis(xt, jj[:, None] + 1, 1)[:, 0] - ax
-        ey = np.take_along_axis(yt, jj[:, None] + 1, 1)[:, 0] - ay
-        den = ex * ex + ey * ey
-        with np.errstate(divide="ignore", invalid="ignore"):
-            w = np.where(den == 0, 0.0, np.minimum(np.maximum(
-                ((x - ax) * ex + (y - ay) * ey) / den, 0.0), 1.0))
-        px, py = ax + w * ex - x, ay + w * ey - y
-        d = px * px + py * py
-        better = ok & (d < best_d)
-        best_d = np.where(better, d, best_d)
-        best_s = np.where(better, (j + w) * ds, best_s)
-    return best_s
+    width_ = t.x.shape[1]
+    xt, yt = t.x.reshape(-1), t.y.reshape(-1)
+    if len(rows) == 1:  # one row: contiguous slices (the same values, no gather)
+        r, a, b = int(rows[0]), int(i0[0]), int(i1[0]) + 1
+        d = (t.x[r, a:b] - x[0]) ** 2 + (t.y[r, a:b] - y[0]) ** 2
+        k = np.argmin(d) + i0
+    else:
+        width = int((i1 - i0).max()) + 1
+        flat = (rows * width_)[:, None] + np.minimum(
+            i0[:, None] + np.arange(width)[None, :], i1[:, None])
+        xs = xt.take(flat)
+        ys = yt.take(flat)
+        xs -= x[:, None]
+        ys -= y[:, None]
+        xs *= xs
+        ys *= ys
+        xs += ys
+        k = np.argmin(xs, axis=1) + i0
+    # Refine on the table segments j = k - 1 and j = k (column 0 and 1), the first one that is
+    # valid wins unless the second is strictly nearer (Path.closest's order).
+    j = k[:, None] + _PAIR
+    ok = (j >= 0) & (j < last[:, None])
+    f = (rows * width_)[:, None] + np.clip(j, 0, np.maximum(last - 1, 0)[:, None])
+    ax, ay = xt.take(f), yt.take(f)
+    ex, ey = xt.take(f + 1) - ax, yt.take(f + 1) - ay
+    den = ex * ex + ey * ey
+    xc, yc = x[:, None], y[:, None]
+    w = np.minimum(np.maximum(((xc - ax) * ex + (yc - ay) * ey) / np.where(den == 0, 1.0, den),
+                              0.0), 1.0)
+    w[den == 0] = 0.0
+    px, py = ax + w * ex - xc, ay + w * ey - yc
+    d = px * px + py * py
+    d[~ok] = np.inf
+    second = ok[:, 1] & (d[:, 1] < d[:, 0])
+    first = ok[:, 0] & ~second
+    return np.where(second, (j[:, 1] + w[:, 1]) * ds,
+                    np.where(first, (j[:, 0] + w[:, 0]) * ds, k * ds))
+
+
+_PAIR = np.array([-1, 0])
 
 
 class NavArrays:
@@ -144,16 +154,27 @@ def project(t: PathTables, rows, x, y, psi, s_prev, lookahead: float,
             window: float = 300.0) -> NavArrays:
     """Navigation features of vessels at (x, y) with headings ``psi`` on the paths ``rows``.
 
-    ``s_prev`` None: global search (reset); else the windowed search around it.
+    ``s_prev`` None: global search (reset); else the windowed search around it. Runs the
+    compiled loop :func:`colav.kernels.project_rows` when numba is available, else
+    :func:`project_numpy` (the same results; tested).
     """
+    if kernels.ENABLED:
+        return NavArrays(*kernels.project_rows(t, rows, x, y, psi, s_prev, lookahead, window))
+    return project_numpy(t, rows, x, y, psi, s_prev, lookahead, window)
+
+
+def project_numpy(t: PathTables, rows, x, y, psi, s_prev, lookahead: float,
+                  window: float = 300.0) -> NavArrays:
+    """:func:`project` in numpy array calls (the reference; used without numba)."""
     s = closest(t, rows, x, y, s_prev, window)
-    xd, yd = positions(t, rows, s)
-    a = angles(t, rows, s)
-    eps = -np.sin(a) * (x - xd) + np.cos(a) * (y - yd)
     s_la = np.minimum(t.length[rows], s + lookahead)
-    xl, yl = positions(t, rows, s_la)
+    n = len(rows)
+    px, py, pa = interpolate(t, np.concatenate([rows, rows]), np.concatenate([s, s_la]))
+    xd, yd, a = px[:n], py[:n], pa[:n]
+    xl, yl = px[n:], py[n:]
+    eps = -np.sin(a) * (x - xd) + np.cos(a) * (y - yd)
     psi_tilde = wrap_angle(np.arctan2(yl - y, xl - x) - psi)
-    psi_la = wrap_angle(angles(t, rows, s_la) - psi)
+    psi_la = wrap_angle(pa[n:] - psi)
     end = t.end[rows]
     goal = np.hypot(end[:, 0] - x, end[:, 1] - y)
     return NavArrays(s, eps, psi_tilde, psi_la, s / t.length[rows], goal)

@@ -34,10 +34,11 @@ class TrainConfig:
     n_envs: int | None = None
     """Parallel envs; None takes n_envs from the hyperparameter set [-]. Source: thesis N_A = 8."""
     vec_env: str = "auto"
-    """"grouped" (envs spread over one worker process per core), "subproc" (SB3, one process
-    per env), "dummy" (in-process) or "auto" (grouped when more than one core) [-]. Source:
-    colav choice: subprocess envs as SB3 recommends for CPU-bound envs; "grouped" is the same
-    with fewer processes (benchmarks/train_throughput.py)."""
+    """"native" (colav's batched vector env in the learner process, through the SB3 adapter
+    colav.training.sb3_vec), "grouped" (single envs spread over one worker process per core),
+    "subproc" (SB3, one process per env), "dummy" (single envs in-process) or "auto" (=
+    native) [-]. Source: colav choice: the batched core steps all envs in one set of array
+    calls (docs/performance.md); the others give the same episodes for the same seeds."""
     checkpoint_freq: int = 50_000
     """Save a checkpoint every this many env steps (all envs together) [steps]. Source: colav
     choice: a SIGKILL loses at most this much training."""

@@ -85,18 +85,23 @@ def make_vec_env(cfg: TrainConfig, n_envs: int, run_dir: Path, segment: int):
     """Vectorised env; rank r writes monitor/rank<r>.s<segment>.monitor.csv."""
     mon = run_dir / "monitor"
     mon.mkdir(parents=True, exist_ok=True)
+    kind = cfg.vec_env
+    if kind in ("auto", "native"):
+        from colav.training.sb3_vec import SB3ColavVecEnv
+
+        return SB3ColavVecEnv(cfg.env_id, n_envs,
+                              monitor_paths=[str(mon / f"rank{r}.s{segment}")
+                                             for r in range(n_envs)],
+                              reward=cfg.reward, **dict(cfg.env_kwargs))
     fns = [functools.partial(_make_env, cfg.env_id, cfg.reward, dict(cfg.env_kwargs),
                              str(mon / f"rank{r}.s{segment}")) for r in range(n_envs)]
-    kind = cfg.vec_env
-    if kind == "auto":
-        kind = "grouped" if (os.cpu_count() or 1) > 1 and n_envs > 1 else "dummy"
     if kind == "grouped":
         return GroupedSubprocVecEnv(fns)
     if kind == "subproc":
         return SubprocVecEnv(fns, start_method="forkserver")
     if kind == "dummy":
         return DummyVecEnv(fns)
-    raise ConfigError(f"vec_env must be 'auto', 'grouped', 'subproc' or 'dummy', "
+    raise ConfigError(f"vec_env must be 'auto', 'native', 'grouped', 'subproc' or 'dummy', "
                       f"got {cfg.vec_env!r}")
 
 

@@ -1,0 +1,512 @@
+r"""The batched simulation core: N env members stepped with one set of array calls.
+
+:class:`BatchSim` holds the state of ``n`` members of one env configuration (scenario, reward
+design, :class:`~colav.envs.colav_env.EnvConfig`) in arrays and advances all of them at once:
+
+1. **dynamics**: :meth:`colav.dynamics.cybership2.VesselModel.step_arrays` on the column arrays
+   (x, y, psi, u, v, r) of all members (with one member, on floats: the same arithmetic);
+2. **traffic**: constant-velocity target ships ``p0 + v0 t`` for all members in one expression;
+   ships with their own behaviour (timed tracks, reactive COLREG ships) are advanced by their
+   :class:`~colav.world.obstacles.TargetShips` object and copied in;
+3. **guidance**: :func:`colav.guidance.batch.project` on padded path tables;
+4. **sensing**: :func:`colav.sensing.pipeline.sense_batch` (one ray expansion over all members'
+   circles, ship hulls and facing land edges; pooling and sector velocities);
+5. **collision**: exact hull tests on candidate (member, obstacle) pairs only; land uses a
+   per-member clearance (the exact distance to the nearest edge at the last check, from a local
+   STRtree query): no test is needed until the ship has moved that far, minus its hull radius;
+6. **reward** (:meth:`colav.rewards.base.RewardDesign.terms_batch`) and **observation**.
+
+Every member's result depends only on its own state: the reductions are per member and in the
+member's own order, so member ``i`` of a batch equals the same member stepped alone
+(:class:`~colav.envs.colav_env.ColavEnv` is this core with one member). The tests check it bit
+for bit for every registered scenario.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import shapely
+
+from colav import kernels
+from colav.dynamics.cybership2 import VesselState
+from colav.geometry import ship_outline
+from colav.guidance.batch import NavArrays, PathTables, project
+from colav.guidance.path_following import NavFeatures
+from colav.rewards.base import BatchTransition, Transition
+from colav.sensing.pipeline import sector_features_batch, sense_batch
+from colav.world.obstacles import TargetShips
+from colav.world.world import _point_segment_distance
+
+_NEXT = np.array([1, 2, 3, 4, 0])
+"""Successor of each of the 5 hull vertices (colav.geometry.ship_outline)."""
+LAND_QUERY_MARGIN = 250.0
+"""Extra half-size of a member's cached land-edge query for sensing [m] (refreshed after about
+25 steps at 10 m/s)."""
+LAND_CLEARANCE_BOX = 200.0
+"""Half-size beyond the hull radius of the local land query of the collision test [m]."""
+
+
+def _grow(arr: np.ndarray, axis1: int, fill=0) -> np.ndarray:
+    shape = list(arr.shape)
+    shape[1] = axis1
+    out = np.full(shape, fill, dtype=arr.dtype)
+    out[:, :arr.shape[1]] = arr
+    return out
+
+
+class Evaluation:
+    """What one pipeline evaluation produced for the members ``m`` (rows in that order)."""
+
+    __slots__ = ("m", "nav", "sensing", "terms", "collision", "reached", "obs")
+
+    def __init__(self, m, nav, sensing, terms, collision, reached, obs):
+        self.m, self.nav, self.sensing, self.terms = m, nav, sensing, terms
+        self.collision, self.reached, self.obs = collision, reached, obs
+
+
+class BatchSim:
+    """State and pipeline of ``n`` members of one env configuration.
+
+    Args:
+        n: number of members.
+        scenario: the scenario object (``build(rng, config) -> World``), shared by the members.
+        reward_fn: the reward design.
+        config: the resolved :class:`~colav.envs.colav_env.EnvConfig`.
+        model: the own-ship :class:`~colav.dynamics.cybership2.VesselModel`.
+        pooler: the :class:`~colav.sensing.sectors.SectorPooler` of ``config.sensor``.
+        bounds: (low, high) float64 arrays of the observation box.
+    """
+
+    def __init__(self, n: int, scenario, reward_fn, config, model, pooler, bounds):
+        self.n = int(n)
+        self.scenario, self.reward_fn, self.config = scenario, reward_fn, config
+        self.model, self.pooler = model, pooler
+        self.sensor = config.sensor
+        self.ray_angles = -math.pi + (np.arange(self.sensor.n_rays) + 0.5) * (
+            2.0 * math.pi / self.sensor.n_rays)
+        self._low, self._high = bounds
+        self.n_features = len(self._low)
+        n = self.n
+        self.all = np.arange(n)
+        self.worlds: list = [None] * n
+        self.X = np.zeros((6, n))
+        self.time = np.zeros(n)
+        self.steps = np.zeros(n, np.int64)
+        self.s = np.zeros(n)
+        self.fresh = np.ones(n, bool)
+        self.paths = PathTables(n)
+        self.hull_length = np.zeros(n)
+        self.hull_radius = np.zeros(n)
+        self.outline = np.zeros((n, 5, 2))
+        # static circles (padded, valid mask) and their flat view (rebuilt after resets)
+        self.cc = np.zeros((n, 0, 2))
+        self.cr = np.zeros((n, 0))
+        self.cvalid = np.zeros((n, 0), bool)
+        self._circles_flat = None
+        # target ships (padded; constant-velocity members computed here, others copied in)
+        self.p0 = np.zeros((n, 0, 2))
+        self.v0 = np.zeros((n, 0, 2))
+        self.rot = np.zeros((n, 0, 5, 2))
+        self.rad = np.zeros((n, 0))
+        self.svalid = np.zeros((n, 0), bool)
+        self.nships = np.zeros(n, np.intp)
+        self.obj_ships = np.zeros(n, bool)
+        self.pos = np.zeros((n, 0, 2))
+        self.vel = np.zeros((n, 0, 2))
+        self.verts = np.zeros((n, 0, 5, 2))
+        # land: per-member polygons, sensing-edge cache and collision clearance
+        self.land = [None] * n
+        self.has_land = np.zeros(n, bool)
+        self._land_cache = [None] * n          # (x, y, half, a, b)
+        self._land_key = np.tile([0.0, 0.0, -1.0], (n, 1))
+        self._clear_xy = np.zeros((n, 2))
+        self._clear_r = np.full(n, -np.inf)
+        self.last: Evaluation | None = None
+        self._packed: list = [[None] * 5 for _ in range(n)]
+        self._params = (kernels.model_parameters(model)
+                        if kernels.ENABLED and model.config.integrator == "rk4" else None)
+
+    # -- members --------------------------------------------------------------------------------
+    def reset_member(self, i: int, rng: np.random.Generator) -> None:
+        """Build a new episode for member ``i`` from its RNG ``rng`` (the scenario's draws)."""
+        w = self.scenario.build(rng, self.config)
+        self.load_world(i, w)
+
+    def load_world(self, i: int, w) -> None:
+        """Make ``w`` (a :class:`~colav.world.world.World` at its start) member ``i``'s world."""
+        self.worlds[i] = w
+        self.time[i] = w.time
+        self.steps[i] = 0
+        self.fresh[i] = True
+        self._packed[i] = [None] * 5
+        self.refresh(i)
+
+    def refresh(self, i: int) -> None:
+        """Re-read the parts of member ``i``'s World that were replaced since they were packed
+        (``world.own``, ``path``, ``circles``, ``ships`` or ``polygons`` set to a new object, as
+        tests and interactive users do); identity checks only, so it costs nothing otherwise."""
+        w, p = self.worlds[i], self._packed[i]
+        if w.own is not p[0]:
+            o = w.own
+            self.X[:, i] = (o.x, o.y, o.psi, o.u, o.v, o.r)
+            p[0] = o
+        if w.path is not p[1]:
+            self.paths.set(i, w.path)
+            self.hull_length[i] = w.hull_length
+            self.outline[i] = ship_outline(w.hull_length, w.hull_beam)
+            self.hull_radius[i] = float(np.max(np.hypot(self.outline[i, :, 0],
+                                                        self.outline[i, :, 1])))
+            p[1] = w.path
+        if w.circles is not p[2]:
+            self._pack_circles(i, w.circles)
+            p[2] = w.circles
+        if w.ships is not p[3]:
+            self._pack_ships(i, w)
+            p[3] = w.ships
+        if w.polygons is not p[4]:
+            poly = w.polygons
+            self.land[i] = poly if len(poly) else None
+            self.has_land[i] = bool(len(poly))
+            self._land_cache[i] = None
+            self._land_key[i] = (0.0, 0.0, -1.0)
+            self._clear_r[i] = -np.inf
+            p[4] = poly
+
+    def _pack_circles(self, i: int, c) -> None:
+        k = len(c)
+        if k > self.cc.shape[1]:
+            self.cc, self.cr = _grow(self.cc, k), _grow(self.cr, k)
+            self.cvalid = _grow(self.cvalid, k, False)
+        self.cvalid[i] = False
+        self.cc[i, :k], self.cr[i, :k], self.cvalid[i, :k] = c.centers, c.radii, True
+        self._circles_flat = None
+
+    def _pack_ships(self, i: int, w) -> None:
+        s = w.ships
+        k = len(s)
+        if k > self.p0.shape[1]:
+            for name in ("p0", "v0", "rot", "pos", "vel", "verts"):
+                setattr(self, name, _grow(getattr(self, name), k))
+            self.rad = _grow(self.rad, k)
+            self.svalid = _grow(self.svalid, k, False)
+        self.svalid[i] = False
+        self.svalid[i, :k] = True
+        self.nships[i] = k
+        self.obj_ships[i] = bool(k) and (type(s) is not TargetShips or bool(np.any(s.tracked)))
+        if k:
+            self.rad[i, :k] = s.radius
+            if self.obj_ships[i]:
+                s.set_time(float(self.time[i]))
+                self._copy_ships(i)
+            else:
+                self.p0[i, :k], self.v0[i, :k] = s.p0, s.v0
+                c_, s_ = np.cos(s.course0)[:, None], np.sin(s.course0)[:, None]
+                bx, by = s._body[..., 0], s._body[..., 1]
+                self.rot[i, :k] = np.stack([c_ * bx - s_ * by, s_ * bx + c_ * by], -1)
+
+    def _copy_ships(self, i: int) -> None:
+        s = self.worlds[i].ships
+        k = len(s)
+        self.pos[i, :k], self.vel[i, :k], self.verts[i, :k] = s.position, s.velocity, s.vertices
+
+    def world(self, i: int):
+        """Member ``i``'s :class:`~colav.world.world.World`, brought up to date (own ship, time,
+        target ships): the core keeps its state in arrays and writes it back only when asked."""
+        w = self.worlds[i]
+        if w is None:
+            return None
+        w.own = self._packed[i][0] = self.state(i)
+        if w.time != self.time[i]:
+            w.time = float(self.time[i])
+            if not self.obj_ships[i]:
+                w.ships.set_time(w.time)
+        return w
+
+    def state(self, i: int) -> VesselState:
+        return VesselState(*(float(v) for v in self.X[:, i]))
+
+    # -- stepping -------------------------------------------------------------------------------
+    def advance(self, action: np.ndarray, members=None) -> np.ndarray:
+        """Dynamics and traffic of one env step for ``members`` (all by default); returns the
+        previous state ``(6, n)``. ``action`` is ``(n, 2)`` float64 (validated by the caller)."""
+        cfg = self.config
+        prev = self.X.copy()
+        if self._params is not None:  # compiled RK4 (colav.kernels), the same arithmetic
+            new = kernels.rk4_rows(self.model, self._params, self.X, action[:, 0], action[:, 1],
+                                   cfg.step_dt)
+        elif self.n == 1:
+            y = self.model.step_arrays(tuple(float(v) for v in self.X[:, 0]),
+                                       float(action[0, 0]), float(action[0, 1]), cfg.step_dt)
+            new = np.array(y, float)[:, None]
+        else:
+            new = np.array(self.model.step_arrays(tuple(self.X), action[:, 0], action[:, 1],
+                                                  cfg.step_dt))
+        if members is None:
+            self.X = new
+            self.time += cfg.step_dt
+            self.steps += 1
+        else:
+            self.X[:, members] = new[:, members]
+            self.time[members] += cfg.step_dt
+            self.steps[members] += 1
+        for i in np.flatnonzero(self.obj_ships if members is None else
+                                self.obj_ships & np.isin(self.all, members)):
+            w = self.worlds[i]
+            w.own = self._packed[i][0] = self.state(i)
+            w.time = float(self.time[i])
+            w.ships.set_time(w.time)
+            self._copy_ships(i)
+        return prev
+
+    def evaluate(self, m: np.ndarray, prev: np.ndarray, action: np.ndarray) -> Evaluation:
+        """Guidance, sensing, collision, reward and observation of the members ``m`` (sorted
+        indices) after a step from ``prev`` (``(6, n)``) with ``action`` (``(n, 2)``)."""
+        cfg, sc = self.config, self.sensor
+        X = self.X[:, m]
+        x, y, psi = X[0], X[1], X[2]
+        # guidance (global search right after a reset)
+        fresh = self.fresh[m]
+        s_new = np.empty(len(m))
+        navs = []
+        for sel, s_prev in ((~fresh, True), (fresh, None)):
+            if not sel.any():
+                continue
+            rows = m[sel]
+            nav = project(self.paths, rows, x[sel], y[sel], psi[sel],
+                          None if s_prev is None else self.s[rows], cfg.lookahead,
+                          cfg.projection_window)
+            navs.append((sel, nav))
+        nav = _merge_nav(navs, len(m))
+        s_new[:] = nav.s
+        self.s[m] = s_new
+        self.fresh[m] = False
+        # traffic of the constant-velocity members
+        t = self.time[m]
+        if self.p0.shape[1]:
+            const = ~self.obj_ships[m]
+            if const.any():
+                mc = m[const]
+                pos = self.p0[mc] + self.v0[mc] * t[const][:, None, None]
+                self.pos[mc] = pos
+                self.vel[mc] = self.v0[mc]
+                self.verts[mc] = self.rot[mc] + pos[:, :, None, :]
+            pos, vel, verts = self.pos[m], self.vel[m], self.verts[m]
+            valid = self.svalid[m]
+            d_ship = np.hypot(pos[..., 0] - x[:, None], pos[..., 1] - y[:, None])
+        else:
+            valid = None
+        # sensing
+        segs = []
+        if valid is not None:
+            seen = valid & (d_ship - self.rad[m] < sc.range)
+            mi, si = np.nonzero(seen)
+            if mi.size:
+                v = verts[mi, si]
+                segs.append((v.reshape(-1, 2), v[:, _NEXT].reshape(-1, 2),
+                             np.repeat(vel[mi, si], 5, axis=0), np.repeat(si, 5),
+                             np.repeat(mi, 5)))
+        land = self._land_segments(m, x, y)
+        if land is not None:
+            segs.append(land)
+        if not segs:
+            segments = None
+        elif len(segs) == 1:
+            segments = segs[0]
+        else:
+            segments = tuple(np.concatenate([a[k] for a in segs]) for k in range(5))
+        circles = self._circles(m)
+        sensing = sense_batch(sc, self.pooler, x, y, psi, circles=circles, segments=segments)
+        # collision
+        hull = self._hulls(m, X)
+        collision = np.zeros(len(m), bool)
+        if circles is not None:
+            cc, cr, cm = circles
+            d = np.hypot(cc[:, 0] - x[cm], cc[:, 1] - y[cm])
+            cand = np.flatnonzero(d < cr + self.hull_radius[m][cm])
+            if cand.size:
+                hit = _circle_hull_overlap(cc[cand], cr[cand], hull[cm[cand]])
+                collision[cm[cand][hit]] = True
+        if valid is not None:
+            cand = valid & (d_ship < self.rad[m] + self.hull_radius[m][:, None])
+            mi, si = np.nonzero(cand)
+            if mi.size:
+                hit = shapely.intersects(shapely.polygons(hull[mi]),
+                                         shapely.polygons(verts[mi, si]))
+                collision[mi[hit]] = True
+        if self.has_land[m].any():
+            self._land_collision(m, x, y, hull, collision)
+        # reward and observation
+        st = X.T
+        ship_off = np.concatenate([[0], np.cumsum(self.nships[m])])
+        if valid is not None:
+            ship_pos, ship_vel = pos[valid], vel[valid]
+        else:
+            ship_pos = ship_vel = np.zeros((0, 2))
+        act = action[m]
+
+        def member_transition(j: int) -> Transition:
+            i = int(m[j])
+            return Transition(VesselState(*(float(v) for v in prev[:, i])), act[j],
+                              self.state(i), _nav_row(nav, j), sensing.scan.member(j),
+                              sensing.sector_distance[j], sensing.sector_velocity[j],
+                              self.world(i), bool(collision[j]), self.ray_angles, sc.range)
+
+        bt = BatchTransition(prev[:, m].T, act, st, nav.heading_error, nav.cross_track_error,
+                             sensing.scan, sensing.sector_distance, sensing.sector_velocity,
+                             ship_pos, ship_vel, ship_off, collision, self.ray_angles, sc.range,
+                             self.hull_length[m], member_transition)
+        terms = self.reward_fn.terms_batch(bt)
+        reached = nav.goal_distance <= cfg.goal_radius
+        obs = np.empty((len(m), self.n_features))
+        obs[:, 0] = X[3] / cfg.u_max
+        obs[:, 1] = X[4] / cfg.u_max
+        obs[:, 2] = X[5] / cfg.yaw_rate_scale
+        obs[:, 3] = nav.cross_track_error / cfg.cte_scale
+        obs[:, 4] = nav.heading_error / math.pi
+        obs[:, 5] = nav.lookahead_heading_error / math.pi
+        obs[:, 6:-1] = sector_features_batch(sensing, sc, clip=False)
+        obs[:, -1] = terms.lam
+        np.clip(obs, self._low, self._high, out=obs)
+        ev = Evaluation(m, nav, sensing, terms, collision, reached, obs.astype(np.float32))
+        self.last = ev
+        return ev
+
+    def min_obstacle_distance(self, rows) -> np.ndarray:
+        """Distance [m] from each member's own-ship centre to the nearest obstacle boundary
+        (inf if none): :meth:`colav.world.world.World.min_obstacle_distance` for the members
+        ``rows`` at their last evaluated state, circles and ship hulls in one array pass."""
+        rows = np.asarray(rows, np.intp)
+        x, y = self.X[0, rows], self.X[1, rows]
+        best = np.full(len(rows), np.inf)
+        if self.cvalid.shape[1]:
+            cc = self.cc[rows]
+            d = np.hypot(cc[..., 0] - x[:, None], cc[..., 1] - y[:, None]) - self.cr[rows]
+            best = np.minimum(best, np.where(self.cvalid[rows], d, np.inf).min(axis=1))
+        if self.p0.shape[1]:
+            a = self.verts[rows]
+            b = a[:, :, _NEXT]
+            ex, ey = b[..., 0] - a[..., 0], b[..., 1] - a[..., 1]
+            px, py = x[:, None, None] - a[..., 0], y[:, None, None] - a[..., 1]
+            den = np.maximum(ex * ex + ey * ey, 1e-12)
+            w = np.clip((px * ex + py * ey) / den, 0.0, 1.0)
+            d = np.hypot(px - w * ex, py - w * ey)
+            d = np.where(self.svalid[rows][:, :, None], d, np.inf)
+            best = np.minimum(best, d.min(axis=(1, 2)))
+        for j in np.flatnonzero(self.has_land[rows]):
+            poly = self.land[rows[j]]
+            idx = poly.edges_near(x[j], y[j], 5000.0)
+            if idx.size:
+                best[j] = min(best[j], float(np.min(_point_segment_distance(
+                    x[j], y[j], poly.a[idx], poly.b[idx]))))
+        return np.maximum(best, 0.0)
+
+    # -- internals ------------------------------------------------------------------------------
+    def _circles(self, m):
+        if not self.cvalid.shape[1]:
+            return None
+        if len(m) == self.n:
+            if self._circles_flat is None:
+                mi, ci = np.nonzero(self.cvalid)
+                self._circles_flat = (self.cc[mi, ci], self.cr[mi, ci], mi)
+            out = self._circles_flat
+        else:
+            mi, ci = np.nonzero(self.cvalid[m])
+            out = (self.cc[m][mi, ci], self.cr[m][mi, ci], mi)
+        return out if len(out[2]) else None
+
+    def _hulls(self, m, X) -> np.ndarray:
+        c, s = np.cos(X[2])[:, None], np.sin(X[2])[:, None]
+        o = self.outline[m]
+        hull = np.empty_like(o)
+        hull[..., 0] = c * o[..., 0] - s * o[..., 1] + X[0][:, None]
+        hull[..., 1] = s * o[..., 0] + c * o[..., 1] + X[1][:, None]
+        return hull
+
+    def _land_segments(self, m, x, y):
+        """Facing land edges within sensor range (plus the cache margin) of every member."""
+        hl = self.has_land[m]
+        if not hl.any():
+            return None
+        r = self.sensor.range
+        key = self._land_key[m]
+        stale = hl & ((np.abs(x - key[:, 0]) + r > key[:, 2]) |
+                      (np.abs(y - key[:, 1]) + r > key[:, 2]))
+        for j in np.flatnonzero(stale):
+            i = m[j]
+            poly = self.land[i]
+            half = r + LAND_QUERY_MARGIN
+            idx = np.sort(poly.edge_tree.query(shapely.box(x[j] - half, y[j] - half,
+                                                           x[j] + half, y[j] + half)))
+            self._land_cache[i] = (poly.a[idx], poly.b[idx])
+            self._land_key[i] = (x[j], y[j], half)
+        js = np.flatnonzero(hl)
+        parts = [self._land_cache[m[j]] for j in js]
+        sizes = np.array([len(p[0]) for p in parts])
+        if not sizes.sum():
+            return None
+        a = np.concatenate([p[0] for p in parts])
+        b = np.concatenate([p[1] for p in parts])
+        mem = np.repeat(js, sizes)
+        xm, ym = x[mem], y[mem]
+        cross = (b[:, 0] - a[:, 0]) * (ym - a[:, 1]) - (b[:, 1] - a[:, 1]) * (xm - a[:, 0])
+        f = cross <= 0.0
+        n = int(f.sum())
+        return a[f], b[f], np.zeros((n, 2)), np.full(n, -1, np.intp), mem[f]
+
+    def _land_collision(self, m, x, y, hull, collision) -> None:
+        """Exact hull-land test for the members that may touch land (clearance exhausted)."""
+        hl = self.has_land[m]
+        cxy = self._clear_xy[m]
+        moved = np.hypot(x - cxy[:, 0], y - cxy[:, 1])
+        hr = self.hull_radius[m]
+        need = hl & (moved >= self._clear_r[m] - hr)
+        for j in np.flatnonzero(need):
+            i = m[j]
+            poly = self.land[i]
+            half = hr[j] + LAND_CLEARANCE_BOX
+            idx = poly.edge_tree.query(shapely.box(x[j] - half, y[j] - half, x[j] + half,
+                                                   y[j] + half))
+            dmin = half
+            if idx.size:
+                a, b = poly.a[idx], poly.b[idx]
+                ex, ey = b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]
+                px, py = x[j] - a[:, 0], y[j] - a[:, 1]
+                w = np.clip((px * ex + py * ey) / np.maximum(ex * ex + ey * ey, 1e-12), 0.0, 1.0)
+                d2 = float(np.min((px - w * ex) ** 2 + (py - w * ey) ** 2))
+                if d2 <= hr[j] * hr[j] and poly.intersects(shapely.Polygon(hull[j])):
+                    collision[j] = True
+                dmin = min(half, math.sqrt(d2))
+            self._clear_xy[i] = (x[j], y[j])
+            self._clear_r[i] = dmin
+
+
+def _circle_hull_overlap(centers, radii, hulls) -> np.ndarray:
+    """Circle ``k`` vs convex polygon ``hulls[k]`` ``(k, 5, 2)`` overlap (any winding)."""
+    a = hulls
+    b = hulls[:, _NEXT]
+    ex, ey = b[..., 0] - a[..., 0], b[..., 1] - a[..., 1]        # (k, 5)
+    px = centers[:, 0:1] - a[..., 0]
+    py = centers[:, 1:2] - a[..., 1]
+    den = np.maximum(ex * ex + ey * ey, 1e-12)
+    w = np.clip((px * ex + py * ey) / den, 0.0, 1.0)
+    dist = np.hypot(px - w * ex, py - w * ey).min(axis=1)
+    cross = ex * py - ey * px
+    inside = np.all(cross >= 0, axis=1) | np.all(cross <= 0, axis=1)
+    return inside | (dist <= radii)
+
+
+def _merge_nav(navs, k: int) -> NavArrays:
+    if len(navs) == 1 and navs[0][0].all():
+        return navs[0][1]
+    fields = NavArrays.__slots__
+    out = {f: np.empty(k) for f in fields}
+    for sel, nav in navs:
+        for f in fields:
+            out[f][sel] = getattr(nav, f)
+    return NavArrays(*(out[f] for f in fields))
+
+
+def _nav_row(nav: NavArrays, j: int) -> NavFeatures:
+    return NavFeatures(*(float(getattr(nav, f)[j]) for f in NavArrays.__slots__))
