@@ -181,6 +181,80 @@ _derivative = _jit(_derivative)
 _rk4_rows = _jit(_rk4_rows)
 
 
+def _facing_edges(a, b, idx, cnt, rows, x, y, out_a, out_b, out_m):
+    n = 0
+    for j in range(rows.shape[0]):
+        xj, yj = x[j], y[j]
+        r = rows[j]
+        for q in range(cnt[j]):
+            e = idx[r, q]
+            ax, ay, bx, by = a[e, 0], a[e, 1], b[e, 0], b[e, 1]
+            if (bx - ax) * (yj - ay) - (by - ay) * (xj - ax) <= 0.0:
+                out_a[n, 0], out_a[n, 1] = ax, ay
+                out_b[n, 0], out_b[n, 1] = bx, by
+                out_m[n] = j
+                n += 1
+    return n
+
+
+_facing_edges = _jit(_facing_edges)
+
+
+def facing_edges(a, b, idx, cnt, rows, x, y):
+    """The land edges ``idx[rows[j], :cnt[j]]`` (rows of ``a``, ``b``) whose water side faces
+    ``(x[j], y[j])`` (:meth:`colav.world.obstacles.StaticPolygons.edges_facing`), flattened
+    member by member: ``(a, b, j)``."""
+    total = int(cnt.sum())
+    out_a, out_b = np.empty((total, 2)), np.empty((total, 2))
+    out_m = np.empty(total, np.int64)
+    k = _facing_edges(a, b, idx, np.ascontiguousarray(cnt, np.int64),
+                      np.ascontiguousarray(rows, np.int64), x, y, out_a, out_b, out_m)
+    return out_a[:k], out_b[:k], out_m[:k]
+
+
+def _ship_edges(pos, vel, verts, svalid, rad, nships, rows, x, y, max_range, hull_r,
+                out_a, out_b, out_v, out_t, out_m, cand):
+    n = 0
+    nc = 0
+    for j in range(rows.shape[0]):
+        i = rows[j]
+        for k in range(nships[i]):
+            if not svalid[i, k]:
+                continue
+            d = np.hypot(pos[i, k, 0] - x[j], pos[i, k, 1] - y[j])
+            if d - rad[i, k] < max_range:
+                for q in range(5):
+                    nq = q + 1 if q < 4 else 0
+                    out_a[n, 0], out_a[n, 1] = verts[i, k, q, 0], verts[i, k, q, 1]
+                    out_b[n, 0], out_b[n, 1] = verts[i, k, nq, 0], verts[i, k, nq, 1]
+                    out_v[n, 0], out_v[n, 1] = vel[i, k, 0], vel[i, k, 1]
+                    out_t[n] = k
+                    out_m[n] = j
+                    n += 1
+            if d < rad[i, k] + hull_r[j]:
+                cand[nc, 0], cand[nc, 1] = j, k
+                nc += 1
+    return n, nc
+
+
+_ship_edges = _jit(_ship_edges)
+
+
+def ship_edges(pos, vel, verts, svalid, rad, nships, rows, x, y, max_range, hull_r):
+    """Hull edges of the target ships within sensor range of each member ``rows[j]`` (range
+    culling by bounding circle, :meth:`colav.world.obstacles.TargetShips.segments`) as flat
+    ``(a, b, velocity, ship, j)`` arrays, and the (j, ship) pairs close enough for the hull
+    collision test."""
+    cap = int(nships[rows].sum()) if len(rows) else 0
+    out_a, out_b = np.empty((5 * cap, 2)), np.empty((5 * cap, 2))
+    out_v = np.empty((5 * cap, 2))
+    out_t, out_m = np.empty(5 * cap, np.int64), np.empty(5 * cap, np.int64)
+    cand = np.empty((cap, 2), np.int64)
+    n, nc = _ship_edges(pos, vel, verts, svalid, rad, nships, np.asarray(rows, np.int64), x, y,
+                        float(max_range), hull_r, out_a, out_b, out_v, out_t, out_m, cand)
+    return (out_a[:n], out_b[:n], out_v[:n], out_t[:n], out_m[:n]), cand[:nc]
+
+
 def model_parameters(model) -> np.ndarray:
     """The flat parameter vector of a :class:`~colav.dynamics.cybership2.VesselModel` that
     :func:`rk4_rows` reads."""

@@ -453,21 +453,21 @@ def check_actions(action, n: int, single: bool = False) -> np.ndarray:
     if single:
         if a.shape != (2,):
             raise ValueError(f"action must have shape (2,), got {a.shape}")
-        a = a[None, :]
+        a = a.reshape(1, 2)
     elif a.shape != (n, 2):
         raise ValueError(f"actions must have shape ({n}, 2) (one row per env member), got "
                          f"{a.shape}")
+    m = np.abs(a).max()
+    if m <= 1.0 + 1e-6:  # the common case: finite and inside the box (NaN fails the test)
+        return a
     bad = ~np.all(np.isfinite(a), axis=1)
     if bad.any():
         i = int(np.flatnonzero(bad)[0])
         where = "" if single else f"env member {i}: "
         raise ValueError(f"{where}action must be finite, got {a[i].tolist()}")
-    out = np.any(np.abs(a) > 1.0 + 1e-6, axis=1)
-    if out.any():
-        i = int(np.flatnonzero(out)[0])
-        where = "" if single else f"env member {i}: "
-        raise ValueError(f"{where}action must lie in [-1, 1]^2, got {a[i].tolist()}")
-    return a
+    i = int(np.flatnonzero(np.any(np.abs(a) > 1.0 + 1e-6, axis=1))[0])
+    where = "" if single else f"env member {i}: "
+    raise ValueError(f"{where}action must lie in [-1, 1]^2, got {a[i].tolist()}")
 
 
 def _reward_name(fn: RewardDesign) -> str:

@@ -121,10 +121,13 @@ class BatchSim:
         self.has_land = np.zeros(n, bool)
         self._land_cache = [None] * n          # (x, y, half, a, b)
         self._land_key = np.tile([0.0, 0.0, -1.0], (n, 1))
+        self._land_idx = np.zeros((n, 0), np.int64)  # cached edge indices, padded
+        self._land_cnt = np.zeros(n, np.int64)
         self._clear_xy = np.zeros((n, 2))
         self._clear_r = np.full(n, -np.inf)
         self.last: Evaluation | None = None
         self._packed: list = [[None] * 5 for _ in range(n)]
+        self._tracks = _Tracks(n)
         self._params = (kernels.model_parameters(model)
                         if kernels.ENABLED and model.config.integrator == "rk4" else None)
 
@@ -171,6 +174,7 @@ class BatchSim:
             self.has_land[i] = bool(len(poly))
             self._land_cache[i] = None
             self._land_key[i] = (0.0, 0.0, -1.0)
+            self._land_cnt[i] = 0
             self._clear_r[i] = -np.inf
             p[4] = poly
 
@@ -194,7 +198,8 @@ class BatchSim:
         self.svalid[i] = False
         self.svalid[i, :k] = True
         self.nships[i] = k
-        self.obj_ships[i] = bool(k) and (type(s) is not TargetShips or bool(np.any(s.tracked)))
+        self.obj_ships[i] = bool(k) and type(s) is not TargetShips
+        self._tracks.clear(i)
         if k:
             self.rad[i, :k] = s.radius
             if self.obj_ships[i]:
@@ -205,6 +210,8 @@ class BatchSim:
                 c_, s_ = np.cos(s.course0)[:, None], np.sin(s.course0)[:, None]
                 bx, by = s._body[..., 0], s._body[..., 1]
                 self.rot[i, :k] = np.stack([c_ * bx - s_ * by, s_ * bx + c_ * by], -1)
+                if s._tk.size:
+                    self._tracks.load(i, s, float(self.time[i]))
 
     def _copy_ships(self, i: int) -> None:
         s = self.worlds[i].ships
@@ -268,20 +275,21 @@ class BatchSim:
         x, y, psi = X[0], X[1], X[2]
         # guidance (global search right after a reset)
         fresh = self.fresh[m]
-        s_new = np.empty(len(m))
-        navs = []
-        for sel, s_prev in ((~fresh, True), (fresh, None)):
-            if not sel.any():
-                continue
-            rows = m[sel]
-            nav = project(self.paths, rows, x[sel], y[sel], psi[sel],
-                          None if s_prev is None else self.s[rows], cfg.lookahead,
+        if not fresh.any():
+            nav = project(self.paths, m, x, y, psi, self.s[m], cfg.lookahead,
                           cfg.projection_window)
-            navs.append((sel, nav))
-        nav = _merge_nav(navs, len(m))
-        s_new[:] = nav.s
-        self.s[m] = s_new
-        self.fresh[m] = False
+        else:
+            navs = []
+            for sel, s_prev in ((~fresh, True), (fresh, None)):
+                if not sel.any():
+                    continue
+                rows = m[sel]
+                navs.append((sel, project(self.paths, rows, x[sel], y[sel], psi[sel],
+                                          None if s_prev is None else self.s[rows],
+                                          cfg.lookahead, cfg.projection_window)))
+            nav = _merge_nav(navs, len(m))
+            self.fresh[m] = False
+        self.s[m] = nav.s
         # traffic of the constant-velocity members
         t = self.time[m]
         if self.p0.shape[1]:
@@ -292,21 +300,33 @@ class BatchSim:
                 self.pos[mc] = pos
                 self.vel[mc] = self.v0[mc]
                 self.verts[mc] = self.rot[mc] + pos[:, :, None, :]
-            pos, vel, verts = self.pos[m], self.vel[m], self.verts[m]
+                if self._tracks.any:
+                    self._tracks.apply(self, mc, self.time[mc])
             valid = self.svalid[m]
-            d_ship = np.hypot(pos[..., 0] - x[:, None], pos[..., 1] - y[:, None])
         else:
             valid = None
-        # sensing
+        # sensing: target-ship hull edges within range, and the hull-collision candidates
         segs = []
+        ship_cand = None
         if valid is not None:
-            seen = valid & (d_ship - self.rad[m] < sc.range)
-            mi, si = np.nonzero(seen)
-            if mi.size:
-                v = verts[mi, si]
-                segs.append((v.reshape(-1, 2), v[:, _NEXT].reshape(-1, 2),
-                             np.repeat(vel[mi, si], 5, axis=0), np.repeat(si, 5),
-                             np.repeat(mi, 5)))
+            if kernels.ENABLED:
+                edges, ship_cand = kernels.ship_edges(self.pos, self.vel, self.verts,
+                                                      self.svalid, self.rad, self.nships, m,
+                                                      x, y, sc.range, self.hull_radius[m])
+                if len(edges[4]):
+                    segs.append(edges)
+            else:
+                pos, vel, verts = self.pos[m], self.vel[m], self.verts[m]
+                d_ship = np.hypot(pos[..., 0] - x[:, None], pos[..., 1] - y[:, None])
+                seen = valid & (d_ship - self.rad[m] < sc.range)
+                mi, si = np.nonzero(seen)
+                if mi.size:
+                    v = verts[mi, si]
+                    segs.append((v.reshape(-1, 2), v[:, _NEXT].reshape(-1, 2),
+                                 np.repeat(vel[mi, si], 5, axis=0), np.repeat(si, 5),
+                                 np.repeat(mi, 5)))
+                ship_cand = np.argwhere(valid & (d_ship < self.rad[m]
+                                                 + self.hull_radius[m][:, None]))
         land = self._land_segments(m, x, y)
         if land is not None:
             segs.append(land)
@@ -328,20 +348,18 @@ class BatchSim:
             if cand.size:
                 hit = _circle_hull_overlap(cc[cand], cr[cand], hull[cm[cand]])
                 collision[cm[cand][hit]] = True
-        if valid is not None:
-            cand = valid & (d_ship < self.rad[m] + self.hull_radius[m][:, None])
-            mi, si = np.nonzero(cand)
-            if mi.size:
-                hit = shapely.intersects(shapely.polygons(hull[mi]),
-                                         shapely.polygons(verts[mi, si]))
-                collision[mi[hit]] = True
+        if ship_cand is not None and len(ship_cand):
+            mi, si = ship_cand[:, 0], ship_cand[:, 1]
+            hit = shapely.intersects(shapely.polygons(hull[mi]),
+                                     shapely.polygons(self.verts[m[mi], si]))
+            collision[mi[hit]] = True
         if self.has_land[m].any():
             self._land_collision(m, x, y, hull, collision)
         # reward and observation
         st = X.T
         ship_off = np.concatenate([[0], np.cumsum(self.nships[m])])
         if valid is not None:
-            ship_pos, ship_vel = pos[valid], vel[valid]
+            ship_pos, ship_vel = self.pos[m][valid], self.vel[m][valid]
         else:
             ship_pos = ship_vel = np.zeros((0, 2))
         act = action[m]
@@ -439,21 +457,34 @@ class BatchSim:
             half = r + LAND_QUERY_MARGIN
             idx = np.sort(poly.edge_tree.query(shapely.box(x[j] - half, y[j] - half,
                                                            x[j] + half, y[j] + half)))
-            self._land_cache[i] = (poly.a[idx], poly.b[idx])
+            self._land_cache[i] = idx
             self._land_key[i] = (x[j], y[j], half)
+            if len(idx) > self._land_idx.shape[1]:
+                self._land_idx = _grow(self._land_idx, int(len(idx) * 1.25) + 1)
+            self._land_idx[i, :len(idx)] = idx
+            self._land_cnt[i] = len(idx)
         js = np.flatnonzero(hl)
-        parts = [self._land_cache[m[j]] for j in js]
-        sizes = np.array([len(p[0]) for p in parts])
-        if not sizes.sum():
+        polys = {id(self.land[m[j]]) for j in js}
+        if kernels.ENABLED and len(polys) == 1:  # one map (the usual case): compiled gather
+            poly = self.land[m[js[0]]]
+            cnt = np.where(hl, self._land_cnt[m], 0)
+            a, b, mem = kernels.facing_edges(poly.a, poly.b, self._land_idx, cnt, m, x, y)
+        else:
+            parts = [(self.land[m[j]], self._land_cache[m[j]]) for j in js]
+            sizes = np.array([len(q[1]) for q in parts])
+            if not sizes.sum():
+                return None
+            a = np.concatenate([q[0].a[q[1]] for q in parts])
+            b = np.concatenate([q[0].b[q[1]] for q in parts])
+            mem = np.repeat(js, sizes)
+            xm, ym = x[mem], y[mem]
+            cross = (b[:, 0] - a[:, 0]) * (ym - a[:, 1]) - (b[:, 1] - a[:, 1]) * (xm - a[:, 0])
+            f = cross <= 0.0
+            a, b, mem = a[f], b[f], mem[f]
+        n = len(mem)
+        if not n:
             return None
-        a = np.concatenate([p[0] for p in parts])
-        b = np.concatenate([p[1] for p in parts])
-        mem = np.repeat(js, sizes)
-        xm, ym = x[mem], y[mem]
-        cross = (b[:, 0] - a[:, 0]) * (ym - a[:, 1]) - (b[:, 1] - a[:, 1]) * (xm - a[:, 0])
-        f = cross <= 0.0
-        n = int(f.sum())
-        return a[f], b[f], np.zeros((n, 2)), np.full(n, -1, np.intp), mem[f]
+        return a, b, np.zeros((n, 2)), np.full(n, -1, np.intp), mem
 
     def _land_collision(self, m, x, y, hull, collision) -> None:
         """Exact hull-land test for the members that may touch land (clearance exhausted)."""
@@ -480,6 +511,94 @@ class BatchSim:
                 dmin = min(half, math.sqrt(d2))
             self._clear_xy[i] = (x[j], y[j])
             self._clear_r[i] = dmin
+
+
+class _Tracks:
+    """Timed waypoint tracks of the members' :class:`~colav.world.obstacles.TargetShips`,
+    interpolated for all members at once with exactly the arithmetic of
+    :meth:`~colav.world.obstacles.TargetShips.set_time` (each member's own time-shifted table;
+    the segment index is found by advancing a per-ship pointer, which gives searchsorted's
+    result because time only grows within an episode)."""
+
+    def __init__(self, n: int):
+        self.n = n
+        self.mask = np.zeros((n, 0), bool)       # ship k of member i follows a track
+        self.T = np.zeros((n, 0))
+        self.XY = np.zeros((n, 0, 2))
+        self.any = False
+
+    def clear(self, i: int) -> None:
+        if self.mask.shape[1]:
+            self.mask[i] = False
+        self.any = bool(self.mask.any())
+
+    def _fit(self, ships: int, table: int) -> None:
+        if ships > self.mask.shape[1]:
+            self.mask = _grow(self.mask, ships, False)
+            for name in ("first", "last", "t_first", "t_last", "off", "g"):
+                setattr(self, name, _grow(getattr(self, name), ships))
+            self.body = _grow(self.body, ships)
+        if table > self.T.shape[1]:
+            self.T, self.XY = _grow(self.T, table), _grow(self.XY, table)
+
+    def load(self, i: int, s, t: float) -> None:
+        if not hasattr(self, "first"):
+            n = self.n
+            self.first = self.last = self.g = np.zeros((n, 0), np.intp)
+            self.t_first = self.t_last = self.off = np.zeros((n, 0))
+            self.body = np.zeros((n, 0, 5, 2))
+        self._fit(len(s), len(s._T))
+        tk = s._tk
+        self.mask[i] = False
+        self.mask[i, tk] = True
+        self.T[i, :len(s._T)] = s._T
+        self.XY[i, :len(s._XY)] = s._XY
+        self.first[i, tk], self.last[i, tk] = s._first, s._last_seg
+        self.t_first[i, tk], self.t_last[i, tk], self.off[i, tk] = s._t_first, s._t_last, s._offset
+        self.body[i, :len(s)] = s._body
+        q = np.clip(t, s._t_first, s._t_last) + s._offset
+        g = np.searchsorted(s._T, q, side="right") - 1
+        self.g[i, tk] = np.clip(g, s._first, s._last_seg)
+        self.any = True
+
+    def apply(self, sim, members, times) -> None:
+        """Overwrite the tracked ships' positions, velocities and hulls of ``members``."""
+        mi, ki = np.nonzero(self.mask[members])
+        if not mi.size:
+            return
+        rows = members[mi]
+        t = times[mi]
+        tc = np.clip(t, self.t_first[rows, ki], self.t_last[rows, ki])
+        q = tc + self.off[rows, ki]
+        g = self.g[rows, ki]
+        last = self.last[rows, ki]
+        width = self.T.shape[1]
+        Tf = self.T.reshape(-1)
+        base = rows * width
+        while True:  # advance to the last segment start <= q (searchsorted side="right" - 1)
+            adv = (g < last) & (Tf.take(base + g + 1) <= q)
+            if not adv.any():
+                break
+            g = g + adv
+        self.g[rows, ki] = g
+        f = base + g
+        t0, t1 = Tf.take(f), Tf.take(f + 1)
+        XYf = self.XY.reshape(-1, 2)
+        p0, p1 = XYf.take(f, axis=0), XYf.take(f + 1, axis=0)
+        dt = t1 - t0
+        seg = p1 - p0
+        w = (q - t0) / dt
+        pos = p0 + w[:, None] * seg
+        heading = np.arctan2(seg[:, 1], seg[:, 0])
+        moving = (self.t_first[rows, ki] <= t) & (t <= self.t_last[rows, ki])
+        vel = np.where(moving[:, None], seg / dt[:, None], 0.0)
+        c, s = np.cos(heading)[:, None], np.sin(heading)[:, None]
+        body = self.body[rows, ki]
+        bx, by = body[..., 0], body[..., 1]
+        rot = np.stack([c * bx - s * by, s * bx + c * by], -1)
+        sim.pos[rows, ki] = pos
+        sim.vel[rows, ki] = vel
+        sim.verts[rows, ki] = rot + pos[:, None, :]
 
 
 def _circle_hull_overlap(centers, radii, hulls) -> np.ndarray:
