@@ -143,3 +143,26 @@ def test_reset_mask_resets_only_masked_members():
     assert np.array_equal(obs[1], o1)
     assert np.array_equal(venv.sim.X[:, [0, 2]], before[:, [0, 2]])
     assert list(info["_progress"]) == [False, True, False]
+
+
+def test_vector_api_conventions_and_determinism():
+    """What Gymnasium's VectorEnv contract asks (there is no vector env checker in Gymnasium
+    1.x): batched spaces contain what reset/step return, dtypes and shapes, info masks, and the
+    same seed gives the same rollout."""
+    runs = []
+    for _ in range(2):
+        venv = gym.make_vec("colav/Curriculum-v0", num_envs=5, config={"max_episode_steps": 15})
+        venv.action_space.seed(3)
+        obs, info = venv.reset(seed=42)
+        assert obs.dtype == np.float32 and venv.observation_space.contains(obs)
+        out = [obs]
+        for _ in range(20):
+            obs, rew, term, trunc, info = venv.step(venv.action_space.sample())
+            assert venv.observation_space.contains(obs)
+            assert rew.shape == (5,) and rew.dtype == np.float64
+            assert term.dtype == bool and trunc.dtype == bool and term.shape == (5,)
+            for k in INFO_KEYS:
+                assert info[k].shape == (5,) and info["_" + k].all()
+            out.append(obs)
+        runs.append(np.array(out))
+    assert np.array_equal(runs[0], runs[1])
