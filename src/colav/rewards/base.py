@@ -15,6 +15,11 @@ own order (ray sums run over the rays in ray order, ship sums over the detected 
 order, both accumulated one term after the other), so member ``i`` of a batch equals that
 member evaluated alone, bit for bit.
 
+Compiled path. When numba is available (:data:`colav.kernels.ENABLED`), ``terms_batch`` runs
+the same arithmetic as compiled per-member loops (:mod:`colav.rewards._kernels`: one call per
+step instead of 40-110 small array calls, which cost more than the scalar code at N = 1) and
+gives the same bits; :meth:`RewardDesign.terms_batch_numpy` is the numpy reference it mirrors.
+
 Shared path-following term (Eq. 3.4.3)
 
 .. math::
@@ -31,6 +36,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from colav.config import ConfigError, check_range, override
+from colav.rewards import _kernels
 
 
 @dataclass(frozen=True)
@@ -196,7 +202,8 @@ def batch_transition_from(tr: Transition) -> BatchTransition:
 
 
 class BatchTerms(NamedTuple):
-    """:class:`RewardTerms` of ``N`` members: every field an ``(N,)`` float array."""
+    """:class:`RewardTerms` of ``N`` members: every field an ``(N,)`` float array (on the
+    compiled path the rows of one ``(8, N)`` array)."""
 
     path: np.ndarray
     static: np.ndarray
@@ -248,6 +255,14 @@ class RewardDesign:
         self._path_constants = tuple(_const(v) for v in (
             cfg.u_max, cfg.gamma_r, -cfg.gamma_e, cfg.gamma_r * cfg.gamma_r))
         self._one, self._r_exists = _const(1.0), _const(cfg.r_exists)
+        p = self._kernel_params = np.zeros(_kernels.N_PARAMS)
+        p[_kernels.P_U_MAX], p[_kernels.P_GAMMA_R] = cfg.u_max, cfg.gamma_r
+        p[_kernels.P_NEG_GAMMA_E], p[_kernels.P_GAMMA_R2] = -cfg.gamma_e, cfg.gamma_r * cfg.gamma_r
+        p[_kernels.P_R_EXISTS], p[_kernels.P_R_COLLISION] = cfg.r_exists, cfg.r_collision
+        p[_kernels.P_LAM] = cfg.lam
+        self._kernel_kind = _kernels.KIND_GIVEN
+        """What the compiled path computes itself (:data:`colav.rewards._kernels.KIND_GIVEN`:
+        only the path term and Eq. 3.4.1 around :meth:`colav_terms_batch`)."""
 
     def colav_terms_batch(self, bt: BatchTransition) -> tuple[np.ndarray, np.ndarray,
                                                               np.ndarray]:
@@ -265,7 +280,34 @@ class RewardDesign:
 
     def terms_batch(self, bt: BatchTransition) -> BatchTerms:
         """Eq. 3.4.1 for every member; a member in collision gets ``r_coll`` as its total (and
-        no existence term). The optional COLREG term (per-member state) is added last."""
+        no existence term). The optional COLREG term (per-member state) is added last.
+        Compiled loops when :data:`colav.kernels.ENABLED`, else :meth:`terms_batch_numpy`
+        (the same bits)."""
+        if _kernels.ENABLED:
+            return self._terms_batch_compiled(bt)
+        return self.terms_batch_numpy(bt)
+
+    def _kernel_table(self, bt: BatchTransition) -> np.ndarray | None:
+        """The ``(7, R)`` per-ray table of the compiled path (None for ``KIND_GIVEN``)."""
+        return None
+
+    def _terms_batch_compiled(self, bt: BatchTransition) -> BatchTerms:
+        n = len(bt.collision)
+        out = np.empty((8, n))
+        kind = self._kernel_kind
+        if kind == _kernels.KIND_GIVEN:
+            out[1], out[2], out[5] = self.colav_terms_batch(bt)
+        colreg = self.colreg
+        if colreg is not None:
+            for i in range(n):
+                out[7, i] = colreg(bt.member_transition(i), member=i)
+        _kernels.terms_rows(kind, bt, self._kernel_table(bt), self._kernel_params, out,
+                            colreg is not None)
+        return BatchTerms._make(out)
+
+    def terms_batch_numpy(self, bt: BatchTransition) -> BatchTerms:
+        """:meth:`terms_batch` with numpy array operations only (the reference of the compiled
+        path)."""
         cfg = self.config
         coll = np.asarray(bt.collision, bool)
         n = len(coll)

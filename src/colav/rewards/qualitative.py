@@ -61,6 +61,8 @@ The reward is stateless: everything is computed from the :class:`~colav.rewards.
 (or, for N env members at once, the :class:`~colav.rewards.base.BatchTransition`). All per-ray
 work is vectorised over the rays of all members; the ray sums of Eq. 3.4.5/3.4.9 are accumulated
 per member in ray order; the angle weights are computed once per design instance and ray count.
+With numba the same arithmetic runs as compiled per-member loops over the rays
+(:mod:`colav.rewards._kernels`, the same bits).
 """
 
 from __future__ import annotations
@@ -73,6 +75,7 @@ import numpy as np
 
 from colav.config import ConfigError
 from colav.geometry import wrap_angle
+from colav.rewards import _kernels
 from colav.rewards.base import (
     COL_PSI,
     BatchTransition,
@@ -298,6 +301,19 @@ class _RayTables:
         self.n_rays = np.array(len(theta), np.intp)
         self.neg_gamma_x_stat = np.array(-cfg.gamma_x_stat)
         self.zero, self.one = np.array(0.0), np.array(1.0)
+        self.kernel = np.ascontiguousarray(np.stack([
+            self.neg_static_coef, self.neg_dynamic_coef, self.cos, self.sin, self.zeta_x,
+            self.zeta_v_pos, self.zeta_v_neg]))
+        """The same per-ray constants as the ``(7, R)`` table of the compiled path
+        (:data:`colav.rewards._kernels.TAB_ROWS`)."""
+
+
+def _kernel_scan_params(p: np.ndarray, cfg: QualitativeConfig) -> None:
+    """Write the scan constants of :class:`_RayTables` into the compiled path's parameter
+    vector ``p`` (:mod:`colav.rewards._kernels`)."""
+    p[_kernels.P_NEG_GAMMA_X_STAT] = -cfg.gamma_x_stat
+    p[_kernels.P_GL_POS], p[_kernels.P_GL_NEG] = cfg.gamma_lambda_pos, cfg.gamma_lambda_neg
+    p[_kernels.P_AL_POS], p[_kernels.P_AL_NEG] = cfg.alpha_lambda_pos, cfg.alpha_lambda_neg
 
 
 class TargetRays(NamedTuple):
@@ -406,6 +422,12 @@ class QualitativeReward(RewardDesign):
         super().__init__(config, colreg=colreg)
         self.qualitative = as_config(QualitativeConfig, qualitative, "qualitative")
         self._features = ScanFeatures(self.qualitative)
+        _kernel_scan_params(self._kernel_params, self.qualitative)
+        if type(self).colav_terms_batch is QualitativeReward.colav_terms_batch:
+            self._kernel_kind = _kernels.KIND_QUALITATIVE
+
+    def _kernel_table(self, bt: BatchTransition) -> np.ndarray:
+        return self._features.tables(bt.ray_angles).kernel
 
     def colav_terms_batch(self, bt: BatchTransition):
         f = self._features

@@ -65,6 +65,7 @@ import numpy as np
 from colav.config import ConfigError
 from colav.geometry import NO_RELATIVE_MOTION, velocity_over_ground, wrap_angle
 from colav.geometry import cpa as geometry_cpa
+from colav.rewards import _kernels
 from colav.rewards.base import (
     COL_PSI,
     COL_U,
@@ -78,7 +79,7 @@ from colav.rewards.base import (
     _const,
     as_config,
 )
-from colav.rewards.qualitative import QualitativeConfig, ScanFeatures
+from colav.rewards.qualitative import QualitativeConfig, ScanFeatures, _kernel_scan_params
 from colav.sensing.rangefinder import SENSOR_RANGE
 
 _TINY = 1e-12
@@ -454,6 +455,33 @@ class RiskReward(RewardDesign):
         self._features = ScanFeatures(self.qualitative)
         self._cri = _PairCRI(self.risk)
         self._beta, self._zero = _const(self.risk.beta_cri), _const(0.0)
+        self._set_kernel_params()
+
+    def _set_kernel_params(self) -> None:
+        """The constants of the compiled path (:mod:`colav.rewards._kernels`): those of
+        :class:`_PairCRI` and the scan tables, as the numpy path uses them."""
+        k, p, c, risk = _kernels, self._kernel_params, self._cri, self.risk
+        _kernel_scan_params(p, self.qualitative)
+        p[k.P_BETA_CRI], p[k.P_BETA_RL], p[k.P_BETA_RU] = risk.beta_cri, risk.beta_rl, \
+            risk.beta_ru
+        p[k.P_OWN_L_PP] = 1.0 if risk.l_pp is None else 0.0
+        p[k.P_L_PP] = 0.0 if risk.l_pp is None else risk.l_pp
+        for i, a in ((k.P_PU, c.pu), (k.P_P_SPAN, c.p_span), (k.P_NU, c.nu),
+                     (k.P_N_SPAN, c.n_span), (k.P_D_L, c.d_l), (k.P_D_U, c.d_u),
+                     (k.P_D_SPAN, c.d_span), (k.P_D_L2, c.d_l2), (k.P_D_U2, c.d_u2),
+                     (k.P_TINY, c.tiny), (k.P_STILL, c.still), (k.P_PI, c.pi),
+                     (k.P_TWO_PI, c.two_pi), (k.P_A_CPA, c.a_cpa), (k.P_A_THETA, c.a_theta),
+                     (k.P_A_R, c.a_r), (k.P_NEG_A_V, c.neg_a_v)):
+            p[i] = a
+        p[k.P_CPA_GATE] = 1.0 if risk.cpa_gate else 0.0
+        p[k.P_GATE_RANGE] = 1.0 if risk.gate_range else 0.0
+        p[k.P_PROXIMITY] = risk.proximity
+        p[k.P_LAM_FIXED] = 1.0 if risk.lam_source == "fixed" else 0.0
+        if type(self).colav_terms_batch is RiskReward.colav_terms_batch:
+            self._kernel_kind = k.KIND_RISK
+
+    def _kernel_table(self, bt: BatchTransition) -> np.ndarray:
+        return self._features.tables(bt.ray_angles).kernel
 
     def ship_risk(self, tr: Transition) -> tuple[np.ndarray, RiskComponents] | None:
         """(indices of the detected target ships, their :class:`RiskComponents`), or None."""
