@@ -46,7 +46,7 @@ range never changes and the CPA is now."""
 
 def cpa(p, v):
     """Closest point of approach: the one CPA of colav (the judge, the risk reward and the
-    scenarios use it; the risk reward's per-ship hot path inlines the same formulas).
+    scenarios use it; the risk reward evaluates the same formulas for all detected ships at once).
 
     ``p = p_TS - p_OS`` [m] and ``v = v_TS - v_OS`` [m/s] over ground, shape ``(..., 2)``
     (north, east). Returns ``(tcpa, dcpa, speed)``: TCPA = -p.v / |v|^2 [s] (negative once the
