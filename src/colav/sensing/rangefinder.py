@@ -7,8 +7,9 @@ Rays
     mirror-symmetric (ray ``i`` mirrors ray ``N-1-i``). With N = 180 the rays sit at ±1°, ±3°, …
 
 Algorithm (no Python loop over rays, obstacles or own ships)
-    :func:`cast_rays_batch` scans from ``N`` own ships ("members") at once, each obstacle
-    tagged with its member; :func:`cast_rays` is its one-member call.
+    :func:`cast_rays_batch_numpy` scans from ``N`` own ships ("members") at once, each
+    obstacle tagged with its member; :func:`cast_rays` is the one-member call of
+    :func:`cast_rays_batch`.
 
     1. Cull obstacles whose bounding circle lies beyond the range ``S_r`` from their member.
     2. For every remaining obstacle (circle or polygon edge) compute the angular interval it
@@ -20,6 +21,11 @@ Algorithm (no Python loop over rays, obstacles or own ships)
        ``member * R + ray`` key; a target ship's velocity and index are taken from the winning
        pair (ties: a ship beats a static return, the later of two ships in the member's own
        obstacle order wins). Each member's row is therefore bit for bit its one-member scan.
+
+With numba (:data:`colav.kernels.ENABLED`) :func:`cast_rays_batch` runs the same arithmetic as
+a compiled per-member loop instead (:func:`colav.sensing._kernels.cast_rays`: each member's
+obstacles, each obstacle's ray interval, a running nearest return per ray, no pair arrays);
+:func:`cast_rays_batch_numpy` above is the reference and gives the same results bit for bit.
 
 Distances are measured from the own ship's reference point (the centre of its hull) and lie in
 ``[0, S_r]``; ``S_r`` means no return.
@@ -33,6 +39,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from colav.config import ConfigError, check_choice, check_range
+from colav.sensing import _kernels as _K
 
 SENSOR_RANGE = 1500.0
 """Default sensor range S_r [m] (thesis Table 3.3.2, 1.5 km): the one source of every default
@@ -196,6 +203,61 @@ def cast_rays_batch(
     seg_member: np.ndarray | None = None,
 ) -> BatchScan:
     """Cast ``n_rays`` rays from each of ``N`` own ships at once (no Python loop over them).
+
+    Args:
+        x, y, psi: own poses ``(N,)``.
+        circle_centers, circle_radii: static circles ``(C, 2)``, ``(C,)`` of all members.
+        circle_member: member of each circle ``(C,)``, values in ``[0, N)`` (may be None when
+            ``N = 1``).
+        seg_a, seg_b: segment endpoints ``(S, 2)`` of all members (target-ship hulls, land).
+        seg_velocity: world velocity ``(S, 2)`` of each segment's owner (0 for land).
+        seg_target: member-local target-ship index of each segment's owner, ``-1`` for static
+            segments.
+        seg_member: member of each segment ``(S,)`` (may be None when ``N = 1``).
+
+    Member ``i``'s row equals, bit for bit, this function called with ``N = 1`` on member
+    ``i``'s obstacles alone (in their relative order). With numba (:data:`colav.kernels.ENABLED`)
+    this runs the compiled per-member loop :func:`colav.sensing._kernels.cast_rays`, else
+    :func:`cast_rays_batch_numpy`, the reference; both give the same results bit for bit.
+
+    Returns a :class:`BatchScan`.
+    """
+    if not _K.ENABLED:
+        return cast_rays_batch_numpy(x, y, psi, n_rays, max_range, circle_centers,
+                                     circle_radii, circle_member, seg_a, seg_b, seg_velocity,
+                                     seg_target, seg_member)
+    x = np.ascontiguousarray(x, dtype=float).reshape(-1)
+    y = np.ascontiguousarray(y, dtype=float).reshape(-1)
+    psi = np.ascontiguousarray(psi, dtype=float).reshape(-1)
+    n = x.size
+    if y.shape != (n,) or psi.shape != (n,):
+        raise ValueError("x, y and psi must have the same length")
+    if circle_centers is not None and len(circle_centers):
+        circle_member = _members(circle_member, len(circle_centers), n, "circle_member")
+    if seg_a is not None and len(seg_a):
+        seg_member = _members(seg_member, len(seg_a), n, "seg_member")
+    return BatchScan(*_K.cast_rays(x, y, psi, n_rays, max_range, circle_centers, circle_radii,
+                                   circle_member, seg_a, seg_b, seg_velocity, seg_target,
+                                   seg_member))
+
+
+def cast_rays_batch_numpy(
+    x: np.ndarray,
+    y: np.ndarray,
+    psi: np.ndarray,
+    n_rays: int,
+    max_range: float,
+    circle_centers: np.ndarray | None = None,
+    circle_radii: np.ndarray | None = None,
+    circle_member: np.ndarray | None = None,
+    seg_a: np.ndarray | None = None,
+    seg_b: np.ndarray | None = None,
+    seg_velocity: np.ndarray | None = None,
+    seg_target: np.ndarray | None = None,
+    seg_member: np.ndarray | None = None,
+) -> BatchScan:
+    """:func:`cast_rays_batch` in numpy (the reference; what runs without numba): no Python
+    loop over members, obstacles or rays.
 
     Args:
         x, y, psi: own poses ``(N,)``.

@@ -1,0 +1,268 @@
+r"""Compiled per-member loops of the sensing pipeline (see :mod:`colav.kernels`).
+
+* :func:`cast_rays` = :func:`colav.sensing.rangefinder.cast_rays_batch_numpy`: per member, a
+  loop over that member's obstacles (circles first, then segments, each in the given order)
+  and over the rays of each obstacle's angular interval, keeping the running nearest return
+  per ray; no (member, obstacle, ray) pair arrays.
+
+Every floating-point expression is the numpy reference's, in the same order (the same libm
+``atan2``/``asin``/``hypot``/``cos``/``sin``/``sqrt`` as numpy's float64 loops on x86-64
+without AVX-512; no fastmath), and ties are resolved as the reference's ``np.minimum.at`` and
+last-write-wins assignments do, so the results are equal bit for bit (tests/
+test_sensing_kernels.py). The numpy code stays the reference: it runs when numba is missing or
+``COLAV_NUMBA=0``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from colav import kernels as _kernels
+from colav.kernels import _jit
+
+__all__ = ["ENABLED", "cast_rays"]
+
+
+def _numpy_uses_libm() -> bool:
+    """True if numpy's float64 cos, sin, arcsin and arctan2 loops give libm's results (those
+    of ``math``, which the compiled loops call) on a fixed sample. Where numpy dispatches them
+    to its own SIMD code (e.g. SVML on AVX-512 CPUs) the last bits may differ, and the numpy
+    reference is used instead."""
+    rng = np.random.default_rng(20240601)
+    v = rng.uniform(-10.0, 10.0, 512)
+    w = rng.uniform(-1.0, 1.0, 512)
+    p, q = rng.uniform(-3000.0, 3000.0, (2, 512))
+    return (np.cos(v).tolist() == [math.cos(t) for t in v.tolist()]
+            and np.sin(v).tolist() == [math.sin(t) for t in v.tolist()]
+            and np.arcsin(w).tolist() == [math.asin(t) for t in w.tolist()]
+            and np.arctan2(p, q).tolist() == [math.atan2(a, b) for a, b in zip(p.tolist(),
+                                                                                q.tolist())])
+
+
+ENABLED = _kernels.ENABLED and _numpy_uses_libm()
+"""Whether :func:`colav.sensing.rangefinder.cast_rays_batch` runs the compiled loop:
+numba is enabled (:data:`colav.kernels.ENABLED`) and numpy's transcendental loops are libm's."""
+
+_F0 = np.zeros(0)
+_F02 = np.zeros((0, 2))
+_I0 = np.zeros(0, np.int64)
+
+
+def _cast_rays(x, y, psi, n_rays, max_range, cc, cr, cm, sa, sb, sv, st, sm, has_target,
+               has_velocity, dist, velocity, moving, static, target, iwork, fwork):
+    """Fills the zeroed ``velocity``, ``moving``, ``static`` and the empty ``dist``,
+    ``target`` ``(N, R[, 2])`` with the reference's scan (see :func:`cast_rays`). Scratch:
+    ``iwork`` int64 of length ``3 N + 2 + C + S + 2 R``, ``fwork`` float64 of length ``2 R``
+    (passed in: allocating here would compile numba's allocation code too)."""
+    n = x.shape[0]
+    step = 2.0 * math.pi / n_rays
+    theta0 = -math.pi + 0.5 * step
+    inv_step = 1.0 / step
+    n_circ, n_seg = cc.shape[0], sa.shape[0]
+    accept2 = max_range * max_range * (1.0 - 1e-9)
+    # Stable counting sort of the circles, then the segments, by member: member m's obstacles
+    # are order[start[m]:start[m + 1]] (circles) and order[start[n + 1 + m]:...] (segments),
+    # in their given relative order; an empty member array means all belong to member 0.
+    start = iwork[:2 * (n + 1)]
+    order = iwork[2 * (n + 1):2 * (n + 1) + n_circ + n_seg]
+    fill = iwork[2 * (n + 1) + n_circ + n_seg:3 * n + 2 + n_circ + n_seg]
+    win = iwork[3 * n + 2 + n_circ + n_seg:3 * n + 2 + n_circ + n_seg + n_rays]
+    stamp = iwork[3 * n + 2 + n_circ + n_seg + n_rays:]   # (winning moving segment per ray,
+    cos_r = fwork[:n_rays]            # -1 if none; cos / sin of each ray's world bearing,
+    sin_r = fwork[n_rays:]            # computed on first use: stamp = member)
+    for k in range(2 * (n + 1)):
+        start[k] = 0
+    for r in range(n_rays):
+        stamp[r] = -1
+    for g in range(2):
+        mem = cm if g == 0 else sm
+        cnt = n_circ if g == 0 else n_seg
+        off = 0 if g == 0 else n + 1
+        base_i = 0 if g == 0 else n_circ
+        if mem.shape[0] == 0:
+            for i in range(cnt):
+                order[base_i + i] = i
+            for m in range(1, n + 1):
+                start[off + m] = base_i + cnt
+            start[off] = base_i
+            continue
+        start[off] = base_i
+        for i in range(cnt):
+            start[off + mem[i] + 1] += 1
+        for m in range(n):
+            start[off + m + 1] += start[off + m]
+        for m in range(n):
+            fill[m] = start[off + m]
+        for i in range(cnt):
+            m = mem[i]
+            order[fill[m]] = i
+            fill[m] += 1
+    for m in range(n):
+        d = dist[m]
+        for r in range(n_rays):
+            d[r] = max_range
+            win[r] = -1
+        xm, ym, pm = x[m], y[m], psi[m]
+        base = theta0 + pm
+        cdx = cdy = cq = ax = ay = ex = ey = snum = 0.0
+        inside = False
+        for g in range(2):
+            jj = g * (n + 1) + m
+            for j in range(start[jj], start[jj + 1]):
+                i = order[j]
+                if g == 0:
+                    # circle: range culling (the sure culls with squares first; the margin
+                    # lies far above their rounding), interval, cq
+                    cdx = cc[i, 0] - xm
+                    cdy = cc[i, 1] - ym
+                    rad = cr[i]
+                    reach = ((rad if rad > 0.0 else 0.0) + max_range) * (1.0 + 1e-9) + 1e-9
+                    if cdx * cdx + cdy * cdy > reach * reach:
+                        continue
+                    cd = math.hypot(cdx, cdy)
+                    if not cd - rad < max_range:
+                        continue
+                    inside = cd <= rad
+                    if inside:
+                        half = math.pi
+                    else:
+                        v = rad / (cd if cd >= 1e-12 else 1e-12)   # np.maximum, np.minimum
+                        half = math.asin(v if v <= 1.0 else 1.0)
+                    centre = math.atan2(cdy, cdx) - pm - theta0
+                    lo = math.ceil((centre - half) * inv_step)
+                    hi = math.floor((centre + half) * inv_step)
+                    if hi > lo + (n_rays - 1):
+                        hi = lo + (n_rays - 1)
+                    cq = cd * cd - rad * rad
+                    mov = False
+                else:
+                    ax = sa[i, 0] - xm
+                    ay = sa[i, 1] - ym
+                    bx = sb[i, 0] - xm
+                    by = sb[i, 1] - ym
+                    ex = bx - ax
+                    ey = by - ay
+                    # Range culling hypot(c) - hypot(e) / 2 < S_r (c the centre), the clear
+                    # cases with squares: |c|^2 < S_r^2 (1 - 1e-9) makes hypot(c) < S_r (then
+                    # the difference is too); |c| > (S_r + (|ex| + |ey|) / 2) (1 + 1e-9) + 1e-9
+                    # (|ex| + |ey| >= hypot(e)) makes it fail. The margins lie far above the
+                    # few-ulp rounding of either side; an overflowing square is a sure cull or
+                    # falls through to the exact test.
+                    mx = (ax + bx) * 0.5
+                    my = (ay + by) * 0.5
+                    q = mx * mx + my * my
+                    if not q < accept2:
+                        reach = (max_range + 0.5 * (abs(ex) + abs(ey))) * (1.0 + 1e-9) + 1e-9
+                        if q > reach * reach:
+                            continue
+                        if not math.hypot(mx, my) - 0.5 * math.hypot(ex, ey) < max_range:
+                            continue
+                    ang_a = math.atan2(ay, ax) - pm - theta0
+                    delta = math.atan2(ax * by - ay * bx, ax * bx + ay * by)  # angle a -> b
+                    first = ang_a if delta >= 0.0 else ang_a + delta
+                    lo = math.ceil(first * inv_step - 1e-9)
+                    hi = math.floor((first + abs(delta)) * inv_step + 1e-9)
+                    snum = ax * ey - ay * ex
+                    mov = has_target and st[i] >= 0
+                if hi < lo:
+                    continue
+                ray = lo % n_rays
+                for _ in range(hi - lo + 1):
+                    if stamp[ray] != m:
+                        phi = base + ray * step
+                        cos_r[ray] = math.cos(phi)
+                        sin_r[ray] = math.sin(phi)
+                        stamp[ray] = m
+                    cs, ss = cos_r[ray], sin_r[ray]
+                    r = ray
+                    ray = ray + 1 if ray + 1 < n_rays else 0
+                    if g == 0:
+                        bproj = cdx * cs + cdy * ss
+                        disc = bproj * bproj - cq
+                        if not disc >= 0.0:
+                            continue
+                        t = 0.0 if inside else bproj - math.sqrt(disc)
+                        if not t >= 0.0:
+                            continue
+                    else:
+                        den = cs * ey - ss * ex
+                        if not abs(den) > 1e-12:
+                            continue
+                        t = snum / den
+                        if not (t >= 0.0 and t < max_range and t <= d[r]):
+                            continue
+                        us = (ax * ss - ay * cs) / den
+                        if not (us >= -1e-9 and us <= 1.0 + 1e-9):
+                            continue
+                    # np.minimum.at keeps the new value on a tie (the sign of a zero); a
+                    # moving return wins a tie, and the last moving one in the member's pair
+                    # order gives target and velocity; t = inf never wins.
+                    if t < max_range and t <= d[r]:
+                        if t < d[r]:
+                            win[r] = i if mov else -1
+                        elif mov:
+                            win[r] = i
+                        d[r] = t
+        for r in range(n_rays):
+            w = win[r]
+            if w >= 0:
+                moving[m, r] = True
+                target[m, r] = st[w]
+                if has_velocity:
+                    velocity[m, r, 0] = sv[w, 0]
+                    velocity[m, r, 1] = sv[w, 1]
+            else:
+                target[m, r] = -1
+                if d[r] < max_range:          # (zeroed: untouched pages stay unmapped)
+                    static[m, r] = True
+
+
+_cast_rays = _jit(_cast_rays)
+
+
+def _floats(a, shape2: bool):
+    if a is None:
+        return _F02 if shape2 else _F0
+    return np.ascontiguousarray(a, dtype=np.float64)
+
+
+def _ints(a):
+    if a is None:
+        return _I0
+    return np.ascontiguousarray(a, dtype=np.int64)
+
+
+def cast_rays(x, y, psi, n_rays, max_range, circle_centers, circle_radii, circle_member,
+              seg_a, seg_b, seg_velocity, seg_target, seg_member):
+    """The arrays ``(distance, velocity, moving, static, target)`` of
+    :func:`colav.sensing.rangefinder.cast_rays_batch` (validated inputs: poses ``(N,)``
+    float64; obstacle arrays or None; member arrays None only for ``N = 1``)."""
+    has_c = circle_centers is not None and len(circle_centers) > 0
+    has_s = seg_a is not None and len(seg_a) > 0
+    cc = _floats(circle_centers, True) if has_c else _F02
+    cr = _floats(circle_radii, False) if has_c else _F0
+    cm = _ints(circle_member) if has_c else _I0
+    if has_s:
+        sa, sb = _floats(seg_a, True), _floats(seg_b, True)
+        sm = _ints(seg_member)
+        has_v, has_t = seg_velocity is not None, seg_target is not None
+        sv = _floats(seg_velocity, True) if has_v else _F02
+        st = _ints(seg_target) if has_t else _I0
+    else:
+        sa = sb = sv = _F02
+        sm = st = _I0
+        has_v = has_t = False
+    # the loop does not check bounds: shapes that numpy would reject are rejected here
+    nc, ns = len(cc), len(sa)
+    if (cc.shape != (nc, 2) or cr.shape != (nc,) or sa.shape != (ns, 2) or sb.shape != (ns, 2)
+            or (has_v and sv.shape != (ns, 2)) or (has_t and st.shape != (ns,))):
+        raise ValueError("obstacle arrays of inconsistent shapes")
+    n, n_rays = x.shape[0], int(n_rays)
+    out = (np.empty((n, n_rays)), np.zeros((n, n_rays, 2)), np.zeros((n, n_rays), bool),
+           np.zeros((n, n_rays), bool), np.empty((n, n_rays), np.intp))
+    iwork = np.empty(3 * n + 2 + nc + ns + 2 * n_rays, np.int64)
+    _cast_rays(x, y, psi, n_rays, float(max_range), cc, cr, cm, sa, sb, sv, st, sm, has_t,
+               has_v, *out, iwork, np.empty(2 * n_rays))
+    return out

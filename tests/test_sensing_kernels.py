@@ -1,0 +1,249 @@
+"""The compiled sensing loops (colav.sensing._kernels) equal the numpy reference bit for bit.
+
+``cast_rays_batch`` (numba) against ``cast_rays_batch_numpy`` on random scenes (circles, own
+ship inside a circle, ship hulls with velocities and target ids, land-like static edges, exact
+duplicates that tie, obstacles on the range boundary, degenerate edges, many members with
+different obstacle counts, interleaved member order, 36/180/360 rays) and on real env states.
+"""
+
+from __future__ import annotations
+
+import math
+
+import gymnasium as gym
+import numpy as np
+import pytest
+
+import colav  # noqa: F401
+import colav.sensing.pipeline as pipeline
+from colav.sensing import _kernels
+from colav.sensing.rangefinder import SensorConfig, cast_rays_batch, cast_rays_batch_numpy
+
+pytestmark = pytest.mark.skipif(not _kernels.ENABLED,
+                                reason="numba not installed (or numpy's cos/sin/atan2 not libm's)")
+
+S_R = 1500.0
+FIELDS = ("distance", "velocity", "moving", "static", "target")
+
+
+def assert_same(a, b):
+    for f in FIELDS:
+        fa, fb = getattr(a, f), getattr(b, f)
+        assert fa.dtype == fb.dtype and fa.shape == fb.shape, f
+        assert np.array_equal(fa, fb), f
+        assert fa.tobytes() == fb.tobytes(), f     # signed zeros too
+
+
+def both(*args):
+    ref, got = cast_rays_batch_numpy(*args), cast_rays_batch(*args)
+    assert_same(ref, got)
+    return got
+
+
+def hull(cx, cy, heading, length, beam):
+    body = np.array([[length / 2, 0.0], [length / 4, beam / 2], [-length / 2, beam / 2],
+                     [-length / 2, -beam / 2], [length / 4, -beam / 2]])
+    c, s = math.cos(heading), math.sin(heading)
+    return np.stack([cx + c * body[:, 0] - s * body[:, 1], cy + s * body[:, 0] + c * body[:, 1]],
+                    1)
+
+
+def member_scene(rng, x, y, n_circles, n_ships, n_land, special=False):
+    """One member's obstacles: circles, hulls, land rings, exact duplicates (moving after
+    static and static after moving); with ``special`` also a circle around the own ship,
+    circles and an edge on the range boundary and degenerate edges."""
+    cc = np.stack([x + rng.uniform(-1800, 1800, n_circles),
+                   y + rng.uniform(-1800, 1800, n_circles)], 1).reshape(-1, 2)
+    cr = rng.uniform(0.0, 300.0, n_circles)
+    if special and n_circles >= 3:
+        cc[0], cr[0] = (x + 4.0, y - 3.0), 40.0                  # own ship inside
+        cc[1], cr[1] = (x + S_R + 50.0, y), 50.0                  # nearest point on S_r
+        cc[2], cr[2] = (x + S_R + 50.0 - 1e-9, y), 50.0           # and a hair inside
+    a, b, v, t = [np.zeros((0, 2))], [np.zeros((0, 2))], [np.zeros((0, 2))], [np.zeros(0)]
+    for k in range(n_ships):
+        r, brg = rng.uniform(5.0, 1700.0), rng.uniform(-math.pi, math.pi)
+        h = hull(x + r * math.cos(brg), y + r * math.sin(brg), rng.uniform(-4, 4),
+                 rng.uniform(10.0, 250.0), rng.uniform(3.0, 50.0))
+        a.append(h)
+        b.append(np.roll(h, -1, axis=0))
+        v.append(np.repeat(rng.normal(0.0, 5.0, (1, 2)), 5, axis=0))
+        t.append(np.full(5, k))
+    for _ in range(n_land):
+        r, brg, m = rng.uniform(150.0, 1700.0), rng.uniform(-math.pi, math.pi), rng.integers(3, 25)
+        ang = np.sort(rng.uniform(0.0, 2 * math.pi, m))
+        rad = rng.uniform(30.0, 500.0) * rng.uniform(0.5, 1.5, m)
+        ring = np.stack([x + r * math.cos(brg) + rad * np.cos(ang),
+                         y + r * math.sin(brg) + rad * np.sin(ang)], 1)
+        a.append(ring)
+        b.append(np.roll(ring, -1, axis=0))
+        v.append(np.zeros((m, 2)))
+        t.append(np.full(m, -1))
+    a, b, v, t = (np.concatenate(z) for z in (a, b, v, t))
+    order = rng.permutation(len(a))
+    a, b, v, t = a[order], b[order], v[order], t[order].astype(np.intp)
+    if len(a) >= 4:
+        k = min(6, len(a))
+        # duplicates: the same edges again as moving (other ids, velocities), then as static
+        a = np.concatenate([a, a[:k], a[:k]])
+        b = np.concatenate([b, b[:k], b[:k]])
+        v = np.concatenate([v, v[:k] + 1.0, np.zeros((k, 2))])
+        t = np.concatenate([t, t[:k] + 50, np.full(k, -1)])
+    if special:
+        # edge cases: a zero-length edge, an edge through the own ship, one from it, edges
+        # whose range test hypot(centre) - length / 2 is S_r and a hair below
+        e = np.array([[[x + 300.0, y + 10.0], [x + 300.0, y + 10.0]],
+                      [[x - 200.0, y - 50.0], [x + 400.0, y + 100.0]],
+                      [[x, y], [x + 80.0, y + 250.0]],
+                      [[x - 40.0, y + S_R + 40.0], [x + 40.0, y + S_R + 40.0]],
+                      [[x - 40.0, y - S_R - 40.0 + 1e-9], [x + 40.0, y - S_R - 40.0 + 1e-9]]])
+        a, b = np.concatenate([a, e[:, 0]]), np.concatenate([b, e[:, 1]])
+        v = np.concatenate([v, np.full((5, 2), 2.0)])
+        t = np.concatenate([t, [-1, 7, -1, 8, 9]])
+    return dict(x=x, y=y, psi=float(rng.uniform(-4, 4)), cc=cc, cr=cr, a=a, b=b, v=v, t=t)
+
+
+def flatten(members, rng=None):
+    """Flat obstacle arrays with member indices; with ``rng`` interleaved across members
+    (each member's relative order kept)."""
+    def interleave(counts):
+        owner = np.repeat(np.arange(len(counts)), counts)
+        if rng is not None:
+            owner = rng.permutation(owner)
+        return owner, np.argsort(np.argsort(owner, kind="stable"), kind="stable")
+
+    cm, cpos = interleave([len(s["cc"]) for s in members])
+    sm, spos = interleave([len(s["a"]) for s in members])
+    cat = lambda key: np.concatenate([s[key] for s in members])  # noqa: E731
+    circ = tuple(z[cpos] for z in (cat("cc"), cat("cr")))
+    segs = tuple(z[spos] for z in (cat("a"), cat("b"), cat("v"), cat("t")))
+    x, y, psi = (np.array([s[k] for s in members]) for k in ("x", "y", "psi"))
+    return x, y, psi, circ + (cm,), segs + (sm,)
+
+
+def members_of(seed, n=12):
+    rng = np.random.default_rng(seed)
+    out = []
+    for k in range(n):
+        counts = (0, 0, 0) if k % 5 == 0 else (int(rng.integers(0, 8)), int(rng.integers(0, 6)),
+                                               int(rng.integers(0, 3)))
+        out.append(member_scene(rng, *rng.uniform(-3000, 3000, 2), *counts, special=k % 3 == 1))
+    out.append(dict(out[1]))                      # identical twin of member 1
+    return out
+
+
+@pytest.mark.parametrize("n_rays", [36, 180, 360])
+@pytest.mark.parametrize("seed", [0, 1])
+def test_cast_rays_equals_numpy_on_random_scenes(seed, n_rays):
+    members = members_of(seed)
+    rng = np.random.default_rng(50 + seed)
+    for r in (None, rng):                        # member-major and interleaved
+        x, y, psi, circ, segs = flatten(members, r)
+        batch = both(x, y, psi, n_rays, S_R, *circ, *segs)
+        assert batch.moving.any() and batch.static.any()
+        assert n_rays == 36 or (batch.target >= 50).any()          # a tie won by a duplicate
+        # every member alone (N = 1, no member arrays) gives its row
+        for i, s in enumerate(members):
+            one = both([s["x"]], [s["y"]], [s["psi"]], n_rays, S_R, s["cc"], s["cr"], None,
+                       s["a"], s["b"], s["v"], s["t"], None)
+            assert_same(one.member(0), batch.member(i))
+
+
+def test_cast_rays_optional_arguments():
+    s = member_scene(np.random.default_rng(3), 10.0, 20.0, 5, 4, 1, special=True)
+    xyp = ([s["x"]], [s["y"]], [s["psi"]], 180, S_R)
+    both(*xyp)
+    both(*xyp, s["cc"], s["cr"])
+    both(*xyp, None, None, None, s["a"], s["b"])                      # no velocity, no target
+    both(*xyp, None, None, None, s["a"], s["b"], None, s["t"])        # target, no velocity
+    both(*xyp, s["cc"][:0], s["cr"][:0], None, s["a"][:0], s["b"][:0], s["v"][:0], s["t"][:0])
+    both(np.zeros(0), np.zeros(0), np.zeros(0), 180, S_R)
+    # own ship on a circle centre, zero radius, negative radius; float target ids
+    both([0.0], [0.0], [0.3], 180, S_R, np.array([[0.0, 0.0], [100.0, 0.0], [0.0, 90.0]]),
+         np.array([5.0, 0.0, -3.0]))
+    both([0.0], [0.0], [0.3], 180, S_R, None, None, None, s["a"], s["b"], s["v"],
+         s["t"].astype(float))
+
+
+def test_boundary_obstacles_on_ray_bearings():
+    # circles and edges whose nearest point lies a hair inside or outside S_r, on ray bearings
+    psi = 0.3
+    phi = psi + (-math.pi + (np.arange(180) + 0.5) * 2 * math.pi / 180)
+    margin = np.resize([1e-9, 1e-7, 1e-5, 1e-3, -1e-9, -1e-5, 0.0], 90)
+    pc, rad = phi[0::2], np.linspace(1.0, 60.0, 90)
+    cd = S_R - margin + rad
+    cc = np.stack([cd * np.cos(pc), cd * np.sin(pc)], 1)
+    ps = phi[1::2]
+    near = (S_R - margin)[:, None] * np.stack([np.cos(ps), np.sin(ps)], 1)
+    a = near
+    b = near + 80.0 * np.stack([np.cos(ps + 0.4), np.sin(ps + 0.4)], 1)
+    scan = both([0.0], [0.0], [psi], 180, S_R, cc, rad, None, a, b, np.ones((90, 2)),
+                np.arange(90))
+    assert (scan.distance < S_R).sum() >= 80
+    # edges whose ends lie exactly on ray bearings (the interval ends' 1e-9 tolerance)
+    r = np.linspace(50.0, 1400.0, 179)
+    a = r[:, None] * np.stack([np.cos(phi[:-1]), np.sin(phi[:-1])], 1)
+    b = r[:, None] * np.stack([np.cos(phi[1:]), np.sin(phi[1:])], 1)
+    both([0.0], [0.0], [psi], 180, S_R, None, None, None, a, b, np.ones((179, 2)),
+         np.arange(179))
+
+
+def test_member_grouping_is_stable_and_by_member():
+    # Member 1 sees the same edge twice as two ships (targets 4 then 9; the last one wins a
+    # tie), member 0 sees it once (target 2) nearer; the obstacles are interleaved. A grouping
+    # that mixed members or reordered a member's obstacles would change the winners.
+    h = hull(0.0, 300.0, 0.3, 60.0, 12.0)
+    hb = np.roll(h, -1, axis=0)
+    near = h * 0.5
+    a = np.concatenate([h, near, h])
+    b = np.concatenate([hb, np.roll(near, -1, axis=0), hb])
+    v = np.concatenate([np.full((5, 2), 1.0), np.full((5, 2), 3.0), np.full((5, 2), 2.0)])
+    t = np.concatenate([np.full(5, 4), np.full(5, 2), np.full(5, 9)])
+    sm = np.concatenate([np.ones(5, np.intp), np.zeros(5, np.intp), np.ones(5, np.intp)])
+    args = ([0.0, 0.0], [0.0, 0.0], [0.0, 0.0], 180, S_R, None, None, None, a, b, v, t, sm)
+    scan = both(*args)
+    hit1 = scan.moving[1]
+    assert hit1.any() and (scan.target[1][hit1] == 9).all()
+    assert (scan.velocity[1][hit1] == 2.0).all()
+    assert scan.moving[0].any() and (scan.target[0][scan.moving[0]] == 2).all()
+    assert not np.array_equal(scan.distance[0], scan.distance[1])
+    # the order within member 1 reversed: target 4 wins
+    rev = np.concatenate([np.arange(10, 15), np.arange(5, 10), np.arange(5)])
+    scan2 = both(*args[:8], a[rev], b[rev], v[rev], t[rev], sm[rev])
+    assert (scan2.target[1][scan2.moving[1]] == 4).all()
+    assert_same(scan2.member(0), scan.member(0))
+
+
+def test_many_members():
+    rng = np.random.default_rng(9)
+    members = [member_scene(rng, *rng.uniform(-5000, 5000, 2), int(rng.integers(0, 5)),
+                            int(rng.integers(0, 4)), int(rng.integers(0, 2)), special=k % 4 == 0)
+               for k in range(70)]
+    x, y, psi, circ, segs = flatten(members, rng)
+    both(x, y, psi, 180, S_R, *circ, *segs)
+
+
+@pytest.mark.parametrize("env_id", ["colav/MovingObstacles-v0", "colav/Froan-v0"])
+def test_cast_rays_equals_numpy_on_env_states(env_id, monkeypatch):
+    calls = []
+
+    def checked(*args):
+        calls.append(len(np.atleast_1d(args[0])))
+        return both(*args)
+
+    monkeypatch.setattr(pipeline, "cast_rays_batch", checked)
+    venv = gym.make_vec(env_id, num_envs=3)
+    venv.reset(seed=4)
+    rng = np.random.default_rng(4)
+    for _ in range(12):
+        act = rng.uniform(-1, 1, (3, 2)).astype(np.float32)
+        act[:, 0] = np.abs(act[:, 0])
+        venv.step(act)
+    venv.close()
+    env = gym.make(env_id)
+    env.reset(seed=5)
+    w = env.unwrapped.world
+    sensor = SensorConfig()
+    pipeline.sense(sensor, pipeline.make_pooler(sensor), w.own.x, w.own.y, w.own.psi, w.ships,
+                   w.circles, w.polygons)
+    env.close()
+    assert 3 in calls and 1 in calls
