@@ -3,7 +3,8 @@
 ``cast_rays_batch`` (numba) against ``cast_rays_batch_numpy`` on random scenes (circles, own
 ship inside a circle, ship hulls with velocities and target ids, land-like static edges, exact
 duplicates that tie, obstacles on the range boundary, degenerate edges, many members with
-different obstacle counts, interleaved member order, 36/180/360 rays) and on real env states.
+different obstacle counts, interleaved member order, 36/180/360 rays) and on real env states;
+``SectorPooler.pool_batch`` against ``pool_batch_numpy`` on random and env scans.
 """
 
 from __future__ import annotations
@@ -18,9 +19,11 @@ import colav  # noqa: F401
 import colav.sensing.pipeline as pipeline
 from colav.sensing import _kernels
 from colav.sensing.rangefinder import SensorConfig, cast_rays_batch, cast_rays_batch_numpy
+from colav.sensing.sectors import SectorPooler
 
-pytestmark = pytest.mark.skipif(not _kernels.ENABLED,
-                                reason="numba not installed (or numpy's cos/sin/atan2 not libm's)")
+pytestmark = pytest.mark.skipif(not _kernels.POOL_ENABLED, reason="numba not installed")
+needs_cast_kernel = pytest.mark.skipif(
+    not _kernels.ENABLED, reason="numpy's cos/sin/arcsin/arctan2 are not libm's here")
 
 S_R = 1500.0
 FIELDS = ("distance", "velocity", "moving", "static", "target")
@@ -131,6 +134,7 @@ def members_of(seed, n=12):
     return out
 
 
+@needs_cast_kernel
 @pytest.mark.parametrize("n_rays", [36, 180, 360])
 @pytest.mark.parametrize("seed", [0, 1])
 def test_cast_rays_equals_numpy_on_random_scenes(seed, n_rays):
@@ -148,6 +152,7 @@ def test_cast_rays_equals_numpy_on_random_scenes(seed, n_rays):
             assert_same(one.member(0), batch.member(i))
 
 
+@needs_cast_kernel
 def test_cast_rays_optional_arguments():
     s = member_scene(np.random.default_rng(3), 10.0, 20.0, 5, 4, 1, special=True)
     xyp = ([s["x"]], [s["y"]], [s["psi"]], 180, S_R)
@@ -164,6 +169,7 @@ def test_cast_rays_optional_arguments():
          s["t"].astype(float))
 
 
+@needs_cast_kernel
 def test_boundary_obstacles_on_ray_bearings():
     # circles and edges whose nearest point lies a hair inside or outside S_r, on ray bearings
     psi = 0.3
@@ -187,6 +193,7 @@ def test_boundary_obstacles_on_ray_bearings():
          np.arange(179))
 
 
+@needs_cast_kernel
 def test_member_grouping_is_stable_and_by_member():
     # Member 1 sees the same edge twice as two ships (targets 4 then 9; the last one wins a
     # tie), member 0 sees it once (target 2) nearer; the obstacles are interleaved. A grouping
@@ -213,6 +220,7 @@ def test_member_grouping_is_stable_and_by_member():
     assert_same(scan2.member(0), scan.member(0))
 
 
+@needs_cast_kernel
 def test_many_members():
     rng = np.random.default_rng(9)
     members = [member_scene(rng, *rng.uniform(-5000, 5000, 2), int(rng.integers(0, 5)),
@@ -222,13 +230,19 @@ def test_many_members():
     both(x, y, psi, 180, S_R, *circ, *segs)
 
 
+@needs_cast_kernel
 @pytest.mark.parametrize("env_id", ["colav/MovingObstacles-v0", "colav/Froan-v0"])
 def test_cast_rays_equals_numpy_on_env_states(env_id, monkeypatch):
     calls = []
 
+    pooler = pipeline.make_pooler(SensorConfig())
+
     def checked(*args):
         calls.append(len(np.atleast_1d(args[0])))
-        return both(*args)
+        scan = both(*args)
+        for mv in (None, scan.moving):
+            assert_pool_same(pooler, scan.distance, mv)
+        return scan
 
     monkeypatch.setattr(pipeline, "cast_rays_batch", checked)
     venv = gym.make_vec(env_id, num_envs=3)
@@ -247,3 +261,28 @@ def test_cast_rays_equals_numpy_on_env_states(env_id, monkeypatch):
                    w.circles, w.polygons)
     env.close()
     assert 3 in calls and 1 in calls
+
+
+def assert_pool_same(pooler, x, moving):
+    ref, got = pooler.pool_batch_numpy(x, moving), pooler.pool_batch(x, moving)
+    assert ref.dtype == got.dtype and ref.shape == got.shape
+    assert np.array_equal(ref, got) and ref.tobytes() == got.tobytes()
+
+
+@pytest.mark.parametrize("layout", [(180, 9, 25.1), (36, 5, 25.1), (360, 9, 10.0),
+                                    (180, 9, 300.0), (180, 1, 25.1), (64, 3, 1e4)])
+def test_pool_equals_numpy(layout):
+    n_rays, n_sectors, width = layout
+    pooler = SectorPooler(n_rays, n_sectors, 10.0, width, S_R)
+    rng = np.random.default_rng(n_rays + n_sectors)
+    for _ in range(40):
+        n = int(rng.integers(1, 9))
+        x = np.where(rng.random((n, n_rays)) < 0.5, S_R, rng.uniform(0.0, S_R, (n, n_rays)))
+        x[rng.random((n, n_rays)) < 0.2] = rng.uniform(0.0, 60.0)   # equal readings: ties
+        x[rng.random((n, n_rays)) < 0.05] = 0.0
+        x[rng.integers(0, n)] = S_R                                    # a member without returns
+        moving = rng.random((n, n_rays)) < 0.2
+        for mv in (None, moving):
+            assert_pool_same(pooler, x, mv)
+    with pytest.raises(ValueError):
+        pooler.pool_batch(np.zeros((2, n_rays + 1)))

@@ -4,13 +4,18 @@ r"""Compiled per-member loops of the sensing pipeline (see :mod:`colav.kernels`)
   loop over that member's obstacles (circles first, then segments, each in the given order)
   and over the rays of each obstacle's angular interval, keeping the running nearest return
   per ray; no (member, obstacle, ray) pair arrays.
+* :func:`pool` = :meth:`colav.sensing.sectors.SectorPooler.pool_batch_numpy` (feasibility
+  pooling): per (member, sector) loops over the sector's rays instead of padded row gathers.
 
 Every floating-point expression is the numpy reference's, in the same order (the same libm
-``atan2``/``asin``/``hypot``/``cos``/``sin``/``sqrt`` as numpy's float64 loops on x86-64
-without AVX-512; no fastmath), and ties are resolved as the reference's ``np.minimum.at`` and
-last-write-wins assignments do, so the results are equal bit for bit (tests/
-test_sensing_kernels.py). The numpy code stays the reference: it runs when numba is missing or
-``COLAV_NUMBA=0``.
+``atan2``/``asin``/``hypot``/``cos``/``sin``/``sqrt``; no fastmath); range culling settles
+the clear cases with squared distances first (margins far above their rounding, the same
+culled set), and ties are resolved as the reference's ``np.minimum.at``, ``np.maximum.reduceat``
+and last-write-wins assignments do, so the results are equal bit for bit
+(tests/test_sensing_kernels.py). The numpy code stays the reference: it runs when numba is
+missing or ``COLAV_NUMBA=0``, and for the ray casting also where numpy's own SIMD cos, sin,
+arcsin or arctan2 differ from libm (:data:`ENABLED`). Compiling both takes about 2.5 s once
+(``cache=True``).
 """
 
 from __future__ import annotations
@@ -22,7 +27,7 @@ import numpy as np
 from colav import kernels as _kernels
 from colav.kernels import _jit
 
-__all__ = ["ENABLED", "cast_rays"]
+__all__ = ["ENABLED", "POOL_ENABLED", "cast_rays", "pool"]
 
 
 def _numpy_uses_libm() -> bool:
@@ -42,8 +47,12 @@ def _numpy_uses_libm() -> bool:
 
 
 ENABLED = _kernels.ENABLED and _numpy_uses_libm()
-"""Whether :func:`colav.sensing.rangefinder.cast_rays_batch` runs the compiled loop:
-numba is enabled (:data:`colav.kernels.ENABLED`) and numpy's transcendental loops are libm's."""
+"""Whether :func:`colav.sensing.rangefinder.cast_rays_batch` runs the compiled loop: numba is
+enabled (:data:`colav.kernels.ENABLED`) and numpy's transcendental loops are libm's."""
+
+POOL_ENABLED = _kernels.ENABLED
+"""Whether :meth:`colav.sensing.sectors.SectorPooler.pool_batch` runs the compiled loop (no
+transcendental functions: numba alone decides)."""
 
 _F0 = np.zeros(0)
 _F02 = np.zeros((0, 2))
@@ -54,7 +63,7 @@ def _cast_rays(x, y, psi, n_rays, max_range, cc, cr, cm, sa, sb, sv, st, sm, has
                has_velocity, dist, velocity, moving, static, target, iwork, fwork):
     """Fills the zeroed ``velocity``, ``moving``, ``static`` and the empty ``dist``,
     ``target`` ``(N, R[, 2])`` with the reference's scan (see :func:`cast_rays`). Scratch:
-    ``iwork`` int64 of length ``3 N + 2 + C + S + 2 R``, ``fwork`` float64 of length ``2 R``
+    ``iwork`` int64 of length ``3 N + 2 + C + S + 3 R``, ``fwork`` float64 of length ``2 R``
     (passed in: allocating here would compile numba's allocation code too)."""
     n = x.shape[0]
     step = 2.0 * math.pi / n_rays
@@ -69,9 +78,13 @@ def _cast_rays(x, y, psi, n_rays, max_range, cc, cr, cm, sa, sb, sv, st, sm, has
     order = iwork[2 * (n + 1):2 * (n + 1) + n_circ + n_seg]
     fill = iwork[2 * (n + 1) + n_circ + n_seg:3 * n + 2 + n_circ + n_seg]
     win = iwork[3 * n + 2 + n_circ + n_seg:3 * n + 2 + n_circ + n_seg + n_rays]
-    stamp = iwork[3 * n + 2 + n_circ + n_seg + n_rays:]   # (winning moving segment per ray,
-    cos_r = fwork[:n_rays]            # -1 if none; cos / sin of each ray's world bearing,
-    sin_r = fwork[n_rays:]            # computed on first use: stamp = member)
+    stamp = iwork[3 * n + 2 + n_circ + n_seg + n_rays:3 * n + 2 + n_circ + n_seg + 2 * n_rays]
+    touched = iwork[3 * n + 2 + n_circ + n_seg + 2 * n_rays:]
+    # win: winning moving segment per ray, -1 if none; cos_r / sin_r: cos / sin of each ray's
+    # world bearing, computed on the member's first pair with that ray (stamp = member, the
+    # ray then joins touched: rays no pair reaches keep S_r, -1 and no flags)
+    cos_r = fwork[:n_rays]
+    sin_r = fwork[n_rays:]
     for k in range(2 * (n + 1)):
         start[k] = 0
     for r in range(n_rays):
@@ -101,9 +114,11 @@ def _cast_rays(x, y, psi, n_rays, max_range, cc, cr, cm, sa, sb, sv, st, sm, has
             fill[m] += 1
     for m in range(n):
         d = dist[m]
+        tm = target[m]
         for r in range(n_rays):
             d[r] = max_range
-            win[r] = -1
+            tm[r] = -1
+        n_touched = 0
         xm, ym, pm = x[m], y[m], psi[m]
         base = theta0 + pm
         cdx = cdy = cq = ax = ay = ex = ey = snum = 0.0
@@ -175,6 +190,9 @@ def _cast_rays(x, y, psi, n_rays, max_range, cc, cr, cm, sa, sb, sv, st, sm, has
                         cos_r[ray] = math.cos(phi)
                         sin_r[ray] = math.sin(phi)
                         stamp[ray] = m
+                        win[ray] = -1
+                        touched[n_touched] = ray
+                        n_touched += 1
                     cs, ss = cos_r[ray], sin_r[ray]
                     r = ray
                     ray = ray + 1 if ray + 1 < n_rays else 0
@@ -205,21 +223,103 @@ def _cast_rays(x, y, psi, n_rays, max_range, cc, cr, cm, sa, sb, sv, st, sm, has
                         elif mov:
                             win[r] = i
                         d[r] = t
-        for r in range(n_rays):
+        for q in range(n_touched):
+            r = touched[q]
             w = win[r]
             if w >= 0:
                 moving[m, r] = True
-                target[m, r] = st[w]
+                tm[r] = st[w]
                 if has_velocity:
                     velocity[m, r, 0] = sv[w, 0]
                     velocity[m, r, 1] = sv[w, 1]
-            else:
-                target[m, r] = -1
-                if d[r] < max_range:          # (zeroed: untouched pages stay unmapped)
-                    static[m, r] = True
+            elif d[r] < max_range:
+                static[m, r] = True
 
 
 _cast_rays = _jit(_cast_rays)
+
+
+def _pool(x, moving, starts, sizes, theta, width, max_range, out):
+    """Feasibility pooling of the scans ``x (N, R)`` into ``out (N, D)`` (see :func:`pool`);
+    ``moving (N, R)`` bool, or ``(0, 0)`` for none."""
+    n = x.shape[0]
+    has_moving = moving.shape[0] > 0
+    for m in range(n):
+        xm = x[m]
+        for k in range(starts.shape[0]):
+            s0 = starts[k]
+            s1 = s0 + sizes[k]
+            # One pass: the sector's largest reading (np.maximum.reduceat: sequential, the
+            # later value on a tie), the longest run of rays without a return (free for every
+            # candidate below S_r), whether any ray is a candidate (theta x <= W) and the
+            # nearest target-ship return (np.minimum.at: the later value on a tie).
+            pooled = xm[s0]
+            longest = 0
+            run = 0
+            cand = False
+            near = math.inf
+            for i in range(s0, s1):
+                v = xm[i]
+                if v >= pooled:
+                    pooled = v
+                if v >= max_range:
+                    run += 1
+                    if run > longest:
+                        longest = run
+                else:
+                    run = 0
+                if theta * v <= width:
+                    cand = True
+                if has_moving and moving[m, i] and v <= near:
+                    near = v
+            for i in range(s0, s1 if cand else s0):
+                xc = xm[i]
+                d = theta * xc
+                # candidates not decided by the quick accept that could lower the minimum
+                if not (d <= width and (longest + 1.0) * d <= width and xc <= pooled):
+                    continue
+                # longest run of free rays (x > xc); a run that already opens decides
+                best = 0
+                run = 0
+                for j in range(s0, s1):
+                    if xm[j] > xc:
+                        run += 1
+                        if run > best:
+                            best = run
+                            if not (best + 1.0) * d <= width:
+                                break
+                    else:
+                        run = 0
+                if (best + 1.0) * d <= width:
+                    pooled = xc
+            if near <= pooled:
+                pooled = near
+            out[m, k] = pooled
+
+
+_pool = _jit(_pool)
+
+_NO_MOVING = np.zeros((0, 0), np.bool_)
+
+
+def pool(distance, moving, starts, sizes, n_rays: int, theta: float, width: float,
+         max_range: float) -> np.ndarray:
+    """:meth:`colav.sensing.sectors.SectorPooler.pool_batch_numpy`: the feasibility-pooled
+    distance ``(N, D)`` of the scans ``distance (N, R)`` (``moving (N, R)`` or None), with
+    the sector layout ``starts``, ``sizes`` ``(D,)`` (int64, summing to ``n_rays``). Per
+    (member, sector): the sector's largest reading, lowered to each candidate without an
+    opening (the reference's products and comparisons), then to the nearest target-ship
+    return if ``moving`` is given."""
+    x = np.ascontiguousarray(distance, dtype=np.float64)
+    if x.ndim != 2 or x.shape[1] != n_rays:
+        raise ValueError(f"distance must have shape (N, {n_rays}), got {x.shape}")
+    if moving is None:
+        mv = _NO_MOVING
+    else:
+        mv = np.ascontiguousarray(moving, dtype=np.bool_).reshape(x.shape)
+    out = np.empty((x.shape[0], len(starts)))
+    _pool(x, mv, starts, sizes, float(theta), float(width), float(max_range), out)
+    return out
 
 
 def _floats(a, shape2: bool):
@@ -262,7 +362,7 @@ def cast_rays(x, y, psi, n_rays, max_range, circle_centers, circle_radii, circle
     n, n_rays = x.shape[0], int(n_rays)
     out = (np.empty((n, n_rays)), np.zeros((n, n_rays, 2)), np.zeros((n, n_rays), bool),
            np.zeros((n, n_rays), bool), np.empty((n, n_rays), np.intp))
-    iwork = np.empty(3 * n + 2 + nc + ns + 2 * n_rays, np.int64)
+    iwork = np.empty(3 * n + 2 + nc + ns + 3 * n_rays, np.int64)
     _cast_rays(x, y, psi, n_rays, float(max_range), cc, cr, cm, sa, sb, sv, st, sm, has_t,
                has_v, *out, iwork, np.empty(2 * n_rays))
     return out

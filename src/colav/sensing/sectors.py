@@ -44,6 +44,7 @@ import math
 
 import numpy as np
 
+from colav.sensing import _kernels as _K
 from colav.sensing.rangefinder import SENSOR_RANGE
 
 
@@ -154,7 +155,19 @@ class SectorPooler:
 
     def pool_batch(self, distance: np.ndarray, moving: np.ndarray | None = None) -> np.ndarray:
         """Feasibility-pooled distance per member and sector ``(N, D)`` [m] of the scans
-        ``distance (N, R)``; ``moving (N, R)`` as in :meth:`pool`."""
+        ``distance (N, R)``; ``moving (N, R)`` as in :meth:`pool`. With numba
+        (:data:`colav.sensing._kernels.POOL_ENABLED`) the compiled per-(member, sector) loop
+        :func:`colav.sensing._kernels.pool`, else :meth:`pool_batch_numpy` (the reference; the
+        same results bit for bit)."""
+        if _K.POOL_ENABLED:
+            return _K.pool(distance, moving, self.starts, self.sizes, self.n_rays, self.theta,
+                           self.width, self.max_range)
+        return self.pool_batch_numpy(distance, moving)
+
+    def pool_batch_numpy(self, distance: np.ndarray,
+                         moving: np.ndarray | None = None) -> np.ndarray:
+        """:meth:`pool_batch` in numpy (the reference): a few vectorised calls over all
+        members' rows."""
         x = np.ascontiguousarray(distance, dtype=float)
         n = x.shape[0]
         lay = self._layout(n)
