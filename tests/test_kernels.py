@@ -1,4 +1,5 @@
-"""The compiled loops of colav.kernels give the numpy reference's results bit for bit."""
+"""The compiled loops of colav.kernels give the numpy reference's results bit for bit (and the
+own-ship step gives the same on floats as on arrays)."""
 
 from __future__ import annotations
 
@@ -10,7 +11,7 @@ from colav.dynamics.cybership2 import VesselConfig, VesselModel
 from colav.guidance import batch as G
 from colav.world.path import Path, random_training_path
 
-pytestmark = pytest.mark.skipif(not kernels.ENABLED, reason="numba not installed")
+_NUMBA = pytest.mark.skipif(not kernels.ENABLED, reason="numba not installed")
 
 
 def _tables(rng, n):
@@ -23,6 +24,7 @@ def _tables(rng, n):
     return t
 
 
+@_NUMBA
 def test_projection_equals_numpy_reference():
     rng = np.random.default_rng(0)
     t = _tables(rng, 40)
@@ -45,7 +47,8 @@ def test_projection_equals_numpy_reference():
 
 @pytest.mark.parametrize("model", ["reduced", "full"])
 @pytest.mark.parametrize("dt", [1.0, 2.5])
-def test_rk4_equals_numpy_reference(model, dt):
+def test_rk4_on_floats_equals_rk4_on_arrays(model, dt):
+    """The single env steps its ship on floats, the batched core on arrays: one arithmetic."""
     rng = np.random.default_rng(1)
     m = VesselModel(VesselConfig(model=model))
     n = 50
@@ -53,9 +56,7 @@ def test_rk4_equals_numpy_reference(model, dt):
                    rng.uniform(0, 10, (1, n)), rng.uniform(-1, 1, (1, n)),
                    rng.uniform(-0.1, 0.1, (1, n))])
     a0, a1 = rng.uniform(-1.2, 1.2, n), rng.uniform(-1.2, 1.2, n)
-    ref = np.array(m.step_arrays(tuple(X), a0, a1, dt))
-    got = kernels.rk4_rows(m, kernels.model_parameters(m), X, a0, a1, dt)
-    assert np.array_equal(ref, got)
-    # and the single-vessel step (floats) is the same arithmetic
-    one = m.step(tuple(X[:, 3]), (a0[3], a1[3]), dt)
-    assert np.array_equal(np.array(one), got[:, 3])
+    arrays = np.array(m.step_arrays(tuple(X), a0, a1, dt))
+    for j in range(n):
+        one = m.step(tuple(X[:, j]), (a0[j], a1[j]), dt)
+        assert np.array_equal(np.array(one), arrays[:, j])

@@ -128,8 +128,6 @@ class BatchSim:
         self.last: Evaluation | None = None
         self._packed: list = [[None] * 5 for _ in range(n)]
         self._tracks = _Tracks(n)
-        self._params = (kernels.model_parameters(model)
-                        if kernels.ENABLED and model.config.integrator == "rk4" else None)
 
     # -- members --------------------------------------------------------------------------------
     def reset_member(self, i: int, rng: np.random.Generator) -> None:
@@ -240,10 +238,7 @@ class BatchSim:
         previous state ``(6, n)``. ``action`` is ``(n, 2)`` float64 (validated by the caller)."""
         cfg = self.config
         prev = self.X.copy()
-        if self._params is not None:  # compiled RK4 (colav.kernels), the same arithmetic
-            new = kernels.rk4_rows(self.model, self._params, self.X, action[:, 0], action[:, 1],
-                                   cfg.step_dt)
-        elif self.n == 1:
+        if self.n == 1:  # floats: the same arithmetic, without numpy's per-call cost
             y = self.model.step_arrays(tuple(float(v) for v in self.X[:, 0]),
                                        float(action[0, 0]), float(action[0, 1]), cfg.step_dt)
             new = np.array(y, float)[:, None]
@@ -271,7 +266,7 @@ class BatchSim:
         """Guidance, sensing, collision, reward and observation of the members ``m`` (sorted
         indices) after a step from ``prev`` (``(6, n)``) with ``action`` (``(n, 2)``)."""
         cfg, sc = self.config, self.sensor
-        X = self.X[:, m]
+        X = self.X.take(m, axis=1)  # C order: its rows are contiguous (one kernel signature)
         x, y, psi = X[0], X[1], X[2]
         # guidance (global search right after a reset)
         fresh = self.fresh[m]
