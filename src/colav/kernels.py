@@ -117,7 +117,7 @@ def project_rows(t, rows, x, y, psi, s_prev, lookahead: float, window: float) ->
     return out
 
 
-def _facing_edges(a, b, idx, cnt, rows, x, y, out_a, out_b, out_m):
+def _facing_edges(a, b, idx, cnt, rows, x, y, reach, out_a, out_b, out_m):
     n = 0
     for j in range(rows.shape[0]):
         xj, yj = x[j], y[j]
@@ -125,28 +125,71 @@ def _facing_edges(a, b, idx, cnt, rows, x, y, out_a, out_b, out_m):
         for q in range(cnt[j]):
             e = idx[r, q]
             ax, ay, bx, by = a[e, 0], a[e, 1], b[e, 0], b[e, 1]
-            if (bx - ax) * (yj - ay) - (by - ay) * (xj - ax) <= 0.0:
-                out_a[n, 0], out_a[n, 1] = ax, ay
-                out_b[n, 0], out_b[n, 1] = bx, by
-                out_m[n] = j
-                n += 1
+            if (bx - ax) * (yj - ay) - (by - ay) * (xj - ax) > 0.0:
+                continue
+            # surely beyond the sensor range: |centre| >= reach + (|ex| + |ey|) / 2, which
+            # implies the ray caster's own culling test |centre| - |e| / 2 >= range
+            cx, cy = 0.5 * (ax + bx) - xj, 0.5 * (ay + by) - yj
+            lim = reach + 0.5 * (abs(bx - ax) + abs(by - ay))
+            if cx * cx + cy * cy >= lim * lim:
+                continue
+            out_a[n, 0], out_a[n, 1] = ax, ay
+            out_b[n, 0], out_b[n, 1] = bx, by
+            out_m[n] = j
+            n += 1
     return n
 
 
 _facing_edges = _jit(_facing_edges)
 
 
-def facing_edges(a, b, idx, cnt, rows, x, y):
+def facing_edges(a, b, idx, cnt, rows, x, y, max_range: float):
     """The land edges ``idx[rows[j], :cnt[j]]`` (rows of ``a``, ``b``) whose water side faces
-    ``(x[j], y[j])`` (:meth:`colav.world.obstacles.StaticPolygons.edges_facing`), flattened
-    member by member: ``(a, b, j)``."""
+    ``(x[j], y[j])`` (:meth:`colav.world.obstacles.StaticPolygons.edges_facing`) and that may
+    come within ``max_range`` of it, flattened member by member: ``(a, b, j)``."""
     total = int(cnt.sum())
     out_a, out_b = np.empty((total, 2)), np.empty((total, 2))
     out_m = np.empty(total, np.int64)
     c = np.ascontiguousarray
+    reach = float(max_range) * (1.0 + 1e-6) + 1e-6  # a margin far above rounding
     k = _facing_edges(c(a, float), c(b, float), idx, c(cnt, np.int64), c(rows, np.int64),
-                      c(x, float), c(y, float), out_a, out_b, out_m)
+                      c(x, float), c(y, float), reach, out_a, out_b, out_m)
     return out_a[:k], out_b[:k], out_m[:k]
+
+
+def _land_near(a, b, idx, cnt, rows, x, y, hull_r, out):
+    for j in range(rows.shape[0]):
+        xj, yj = x[j], y[j]
+        r = rows[j]
+        best = np.inf
+        h = hull_r[j]
+        for q in range(cnt[j]):
+            e = idx[r, q]
+            ax, ay, bx, by = a[e, 0], a[e, 1], b[e, 0], b[e, 1]
+            if (min(ax, bx) - h > xj or max(ax, bx) + h < xj or min(ay, by) - h > yj
+                    or max(ay, by) + h < yj):
+                continue  # the edge's box, grown by the hull radius, misses the ship
+            ex, ey = bx - ax, by - ay
+            px, py = xj - ax, yj - ay
+            w = min(max((px * ex + py * ey) / max(ex * ex + ey * ey, 1e-12), 0.0), 1.0)
+            d2 = (px - w * ex) ** 2 + (py - w * ey) ** 2
+            if d2 < best:
+                best = d2
+        out[j] = best <= hull_r[j] * hull_r[j]
+
+
+_land_near = _jit(_land_near)
+
+
+def land_near(a, b, idx, cnt, rows, x, y, hull_r) -> np.ndarray:
+    """Whether a cached land edge comes within ``hull_r[j]`` of ``(x[j], y[j])``
+    (:meth:`colav.world.obstacles.StaticPolygons.near_hull`'s test on the member's cached
+    edges, which hold every edge within the sensor range)."""
+    out = np.empty(len(rows), np.bool_)
+    c = np.ascontiguousarray
+    _land_near(c(a, float), c(b, float), idx, c(cnt, np.int64), c(rows, np.int64),
+               c(x, float), c(y, float), c(hull_r, float), out)
+    return out
 
 
 def _ship_edges(pos, vel, verts, svalid, rad, nships, rows, x, y, max_range, hull_r,

@@ -200,6 +200,12 @@ class VesselModel:
         self._mi32, self._mi33 = -m32 / det, m22 / det
         self.mass_matrix = ((m11, 0.0, 0.0), (0.0, m22, m23), (0.0, m32, m33))
         self._integrate = INTEGRATORS[self.config.integrator]
+        nonlinear = (c.X_uu, c.X_uuu, c.Y_vv, c.Y_rv, c.Y_vr, c.Y_rr, c.N_vv, c.N_rv, c.N_vr,
+                     c.N_rr)
+        # With every nonlinear damping coefficient 0 the damping terms are constants (x - 0*y
+        # is x for finite y), so they are computed once instead of on every evaluation.
+        self._linear_damping = ((-c.X_u, -c.Y_v, -c.Y_r, -c.N_v, -c.N_r)
+                                if not any(nonlinear) else None)
 
     # -- actuators -------------------------------------------------------------------------
     def tau_from_action(self, a0: float, a1: float) -> tuple[float, float]:
@@ -213,13 +219,16 @@ class VesselModel:
     def body_acceleration(self, u: float, v: float, r: float, thrust: float, moment: float):
         """nu_dot at model scale for model-scale velocities (m/s, m/s, rad/s)."""
         c = self.coefficients
-        au, av, ar = abs(u), abs(v), abs(r)
         # Damping D(nu) nu (Skjetne et al. 2004 structure; reduced model has only linear terms).
-        d11 = -c.X_u - c.X_uu * au - c.X_uuu * u * u
-        d22 = -c.Y_v - c.Y_vv * av - c.Y_rv * ar
-        d23 = -c.Y_r - c.Y_vr * av - c.Y_rr * ar
-        d32 = -c.N_v - c.N_vv * av - c.N_rv * ar
-        d33 = -c.N_r - c.N_vr * av - c.N_rr * ar
+        if self._linear_damping:  # the nonlinear terms are exact zeros: the same values
+            d11, d22, d23, d32, d33 = self._linear_damping
+        else:
+            au, av, ar = abs(u), abs(v), abs(r)
+            d11 = -c.X_u - c.X_uu * au - c.X_uuu * u * u
+            d22 = -c.Y_v - c.Y_vv * av - c.Y_rv * ar
+            d23 = -c.Y_r - c.Y_vr * av - c.Y_rr * ar
+            d32 = -c.N_v - c.N_vv * av - c.N_rv * ar
+            d33 = -c.N_r - c.N_vr * av - c.N_rr * ar
         fx = thrust - d11 * u
         fy = -(d22 * v + d23 * r)
         fn = moment - (d32 * v + d33 * r)

@@ -289,7 +289,14 @@ class BatchSim:
         t = self.time[m]
         if self.p0.shape[1]:
             const = ~self.obj_ships[m]
-            if const.any():
+            if const.all() and len(m) == self.n:  # every member: in place, no gathers
+                np.multiply(self.v0, t[:, None, None], out=self.pos)
+                self.pos += self.p0
+                self.vel[...] = self.v0
+                np.add(self.rot, self.pos[:, :, None, :], out=self.verts)
+                if self._tracks.any:
+                    self._tracks.apply(self, m, t)
+            elif const.any():
                 mc = m[const]
                 pos = self.p0[mc] + self.v0[mc] * t[const][:, None, None]
                 self.pos[mc] = pos
@@ -354,7 +361,10 @@ class BatchSim:
         st = X.T
         ship_off = np.concatenate([[0], np.cumsum(self.nships[m])])
         if valid is not None:
-            ship_pos, ship_vel = self.pos[m][valid], self.vel[m][valid]
+            if len(m) == self.n:
+                ship_pos, ship_vel = self.pos[valid], self.vel[valid]
+            else:
+                ship_pos, ship_vel = self.pos[m][valid], self.vel[m][valid]
         else:
             ship_pos = ship_vel = np.zeros((0, 2))
         act = action[m]
@@ -463,7 +473,8 @@ class BatchSim:
         if kernels.ENABLED and len(polys) == 1:  # one map (the usual case): compiled gather
             poly = self.land[m[js[0]]]
             cnt = np.where(hl, self._land_cnt[m], 0)
-            a, b, mem = kernels.facing_edges(poly.a, poly.b, self._land_idx, cnt, m, x, y)
+            a, b, mem = kernels.facing_edges(poly.a, poly.b, self._land_idx, cnt, m, x, y,
+                                             self.sensor.range)
         else:
             parts = [(self.land[m[j]], self._land_cache[m[j]]) for j in js]
             sizes = np.array([len(q[1]) for q in parts])
@@ -482,8 +493,21 @@ class BatchSim:
         return a, b, np.zeros((n, 2)), np.full(n, -1, np.intp), mem
 
     def _land_collision(self, m, x, y, hull, collision) -> None:
-        """Exact hull-land test for the members that may touch land (clearance exhausted)."""
+        """Exact hull-land test (shapely) for the members whose hull radius reaches a land
+        edge. Compiled: the distance to every edge of the member's sensing cache (it holds all
+        edges within the sensor range); numpy: a local STRtree query, repeated once the ship
+        has moved its clearance (the distance to land at the last query) minus its hull
+        radius. Both find the same members."""
         hl = self.has_land[m]
+        js = np.flatnonzero(hl)
+        if kernels.ENABLED and len({id(self.land[m[j]]) for j in js}) == 1:
+            poly = self.land[m[js[0]]]
+            near = kernels.land_near(poly.a, poly.b, self._land_idx, np.where(hl,
+                                     self._land_cnt[m], 0), m, x, y, self.hull_radius[m])
+            for j in np.flatnonzero(near & hl):
+                if self.land[m[j]].intersects(shapely.Polygon(hull[j])):
+                    collision[j] = True
+            return
         cxy = self._clear_xy[m]
         moved = np.hypot(x - cxy[:, 0], y - cxy[:, 1])
         hr = self.hull_radius[m]

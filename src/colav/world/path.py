@@ -47,15 +47,15 @@ class Path:
             raise ValueError("ds must be positive")
         self.waypoints = wp
         c = np.concatenate([[0.0], np.cumsum(chord)])
-        if len(wp) == 2:
-            fx = lambda q: wp[0, 0] + (wp[1, 0] - wp[0, 0]) * q / c[-1]  # noqa: E731
-            fy = lambda q: wp[0, 1] + (wp[1, 1] - wp[0, 1]) * q / c[-1]  # noqa: E731
-        else:
-            fx, fy = PchipInterpolator(c, wp[:, 0]), PchipInterpolator(c, wp[:, 1])
         # Fine sampling of the chord parameter to integrate arc length.
         n_fine = max(2000, int(c[-1] / (0.25 * ds)) + 1)
         q = np.linspace(0.0, c[-1], n_fine)
-        xq, yq = np.asarray(fx(q), float), np.asarray(fy(q), float)
+        if len(wp) == 2:
+            xq = wp[0, 0] + (wp[1, 0] - wp[0, 0]) * q / c[-1]
+            yq = wp[0, 1] + (wp[1, 1] - wp[0, 1]) * q / c[-1]
+        else:  # one interpolant for both coordinates (the same values as one per column)
+            xy = PchipInterpolator(c, wp, axis=0)(q)
+            xq, yq = np.ascontiguousarray(xy[:, 0]), np.ascontiguousarray(xy[:, 1])
         s_fine = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(xq), np.diff(yq)))])
         self.length = float(s_fine[-1])
         n = max(2, int(math.ceil(self.length / ds)) + 1)
