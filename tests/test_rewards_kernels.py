@@ -20,6 +20,12 @@ from colav.rewards import _kernels as K
 
 pytestmark = pytest.mark.skipif(not kernels.ENABLED, reason="numba not installed or disabled")
 
+
+@pytest.fixture(autouse=True)
+def _compiled_rewards(monkeypatch):
+    """The compiled reward path is opt-in (COLAV_NUMBA_REWARDS=1); these tests switch it on."""
+    monkeypatch.setattr(K, "ENABLED", True)
+
 members = functools.lru_cache(maxsize=None)(_members)
 """test_rewards_batch.members, cached (the tests here only read the transitions)."""
 

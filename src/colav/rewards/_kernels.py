@@ -14,8 +14,8 @@ step for every member:
   every :class:`~colav.rewards.risk.RiskConfig` option;
 * the path term (Eq. 3.4.3) and the combination of Eq. 3.4.1 (collision override included).
 
-The numpy code stays the reference (``COLAV_NUMBA=0`` or numba missing: :data:`ENABLED`
-False). Every expression here mirrors the numpy one operation for operation, in the same order,
+The numpy code stays the reference and the default (:data:`ENABLED`: the compiled path is
+opt-in, ``COLAV_NUMBA_REWARDS=1``). Every expression here mirrors the numpy one operation for operation, in the same order,
 and every sum is the sequential sum that ``np.bincount`` computes (from 0.0, one term after the
 other), so both give the same bits wherever numpy's ``exp``, ``cos``, ``sin``, ``arctan2``,
 ``hypot`` and ``sqrt`` return libm's results (tests/test_rewards_kernels.py checks it).
@@ -28,12 +28,22 @@ install compiles it and its two helpers once: about 1.3 s of CPU time.
 from __future__ import annotations
 
 import math
+import os
 
 import numpy as np
 
-from colav.kernels import ENABLED, _jit
+from colav.kernels import ENABLED as AVAILABLE
+from colav.kernels import _jit
 
-__all__ = ["ENABLED", "KIND_GIVEN", "KIND_QUALITATIVE", "KIND_RISK", "N_PARAMS", "terms_rows"]
+ENABLED = AVAILABLE and os.environ.get("COLAV_NUMBA_REWARDS", "0") == "1"
+"""Whether ``terms_batch`` runs the compiled loop: **opt-in** (``COLAV_NUMBA_REWARDS=1``, numba
+present). Measured (docs/performance.md): it saves ~45 µs of a ~400-500 µs single-env step (not
+visible in this machine's noise) and ~25 µs of an ~8 ms N = 256 step, and costs ~2 s of compile
+time at the first step after an install, which the 10 s start-up limit cannot spare. The numpy
+path (:meth:`~colav.rewards.base.RewardDesign.terms_batch_numpy`) is the default; the tests run
+both and check they give the same bits."""
+
+__all__ = ["AVAILABLE", "ENABLED", "KIND_GIVEN", "KIND_QUALITATIVE", "KIND_RISK", "N_PARAMS", "terms_rows"]
 
 KIND_GIVEN, KIND_QUALITATIVE, KIND_RISK = 0, 1, 2
 """``kind`` of :func:`terms_rows`: the colav terms (static, dynamic, λ) are given in rows 1, 2

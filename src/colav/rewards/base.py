@@ -15,10 +15,12 @@ own order (ray sums run over the rays in ray order, ship sums over the detected 
 order, both accumulated one term after the other), so member ``i`` of a batch equals that
 member evaluated alone, bit for bit.
 
-Compiled path. When numba is available (:data:`colav.kernels.ENABLED`), ``terms_batch`` runs
-the same arithmetic as compiled per-member loops (:mod:`colav.rewards._kernels`: one call per
-step instead of 40-110 small array calls, which cost more than the scalar code at N = 1) and
-gives the same bits; :meth:`RewardDesign.terms_batch_numpy` is the numpy reference it mirrors.
+Compiled path (opt-in, ``COLAV_NUMBA_REWARDS=1`` with numba: :data:`colav.rewards._kernels.ENABLED`):
+``terms_batch`` runs the same arithmetic as compiled per-member loops
+(:mod:`colav.rewards._kernels`: one call per step instead of 40-110 small array calls) and
+gives the same bits; :meth:`RewardDesign.terms_batch_numpy`, the default, is the numpy
+reference it mirrors. It is off by default because its ~2 s of compile time at the first step
+after an install buys ~10 % of a single-env step (docs/performance.md).
 
 Shared path-following term (Eq. 3.4.3)
 
@@ -281,8 +283,9 @@ class RewardDesign:
     def terms_batch(self, bt: BatchTransition) -> BatchTerms:
         """Eq. 3.4.1 for every member; a member in collision gets ``r_coll`` as its total (and
         no existence term). The optional COLREG term (per-member state) is added last.
-        Compiled loops when :data:`colav.kernels.ENABLED`, else :meth:`terms_batch_numpy`
-        (the same bits)."""
+        Compiled loops when :data:`colav.rewards._kernels.ENABLED` (opt-in,
+        ``COLAV_NUMBA_REWARDS=1``), else :meth:`terms_batch_numpy` (the default; the same
+        bits)."""
         if _kernels.ENABLED:
             return self._terms_batch_compiled(bt)
         return self.terms_batch_numpy(bt)
