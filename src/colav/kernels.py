@@ -25,6 +25,8 @@ import os
 
 import numpy as np
 
+from colav.geometry import TWO_PI
+
 try:  # pragma: no cover - depends on the install
     if os.environ.get("COLAV_NUMBA", "1") == "0":
         raise ImportError("disabled by COLAV_NUMBA=0")
@@ -35,7 +37,6 @@ except ImportError:  # pragma: no cover
     numba = None
     ENABLED = False
 
-TWO_PI = 2.0 * math.pi
 
 
 def _jit(f):

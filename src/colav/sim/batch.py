@@ -36,6 +36,7 @@ from colav.guidance.batch import NavArrays, PathTables, project
 from colav.guidance.path_following import NavFeatures
 from colav.rewards.base import BatchTransition, Transition
 from colav.sensing.pipeline import sector_features_batch, sense_batch
+from colav.sensing.rangefinder import ray_angles
 from colav.world.obstacles import TargetShips
 from colav.world.world import _point_segment_distance
 
@@ -84,8 +85,7 @@ class BatchSim:
         self.scenario, self.reward_fn, self.config = scenario, reward_fn, config
         self.model, self.pooler = model, pooler
         self.sensor = config.sensor
-        self.ray_angles = -math.pi + (np.arange(self.sensor.n_rays) + 0.5) * (
-            2.0 * math.pi / self.sensor.n_rays)
+        self.ray_angles = ray_angles(self.sensor.n_rays)
         self._low, self._high = bounds
         self.n_features = len(self._low)
         n = self.n
@@ -233,9 +233,9 @@ class BatchSim:
         return VesselState(*(float(v) for v in self.X[:, i]))
 
     # -- stepping -------------------------------------------------------------------------------
-    def advance(self, action: np.ndarray, members=None) -> np.ndarray:
-        """Dynamics and traffic of one env step for ``members`` (all by default); returns the
-        previous state ``(6, n)``. ``action`` is ``(n, 2)`` float64 (validated by the caller)."""
+    def advance(self, action: np.ndarray) -> np.ndarray:
+        """Dynamics and traffic of one env step for every member; returns the previous state
+        ``(6, n)``. ``action`` is ``(n, 2)`` float64 (validated by the caller)."""
         cfg = self.config
         prev = self.X.copy()
         if self.n == 1:  # floats: the same arithmetic, without numpy's per-call cost
@@ -245,16 +245,10 @@ class BatchSim:
         else:
             new = np.array(self.model.step_arrays(tuple(self.X), action[:, 0], action[:, 1],
                                                   cfg.step_dt))
-        if members is None:
-            self.X = new
-            self.time += cfg.step_dt
-            self.steps += 1
-        else:
-            self.X[:, members] = new[:, members]
-            self.time[members] += cfg.step_dt
-            self.steps[members] += 1
-        for i in np.flatnonzero(self.obj_ships if members is None else
-                                self.obj_ships & np.isin(self.all, members)):
+        self.X = new
+        self.time += cfg.step_dt
+        self.steps += 1
+        for i in np.flatnonzero(self.obj_ships):
             w = self.worlds[i]
             w.own = self._packed[i][0] = self.state(i)
             w.time = float(self.time[i])

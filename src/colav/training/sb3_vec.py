@@ -57,7 +57,6 @@ class SB3ColavVecEnv(VecEnv):
         self._buf = {k: np.zeros((num_envs, cap)) for k in
                      ("cte", "progress", "dist", "reward", *TERM_NAMES)}
         self._t = np.zeros(num_envs, np.intp)
-        self._ep_start = np.full(num_envs, self._t0)
         self._actions = None
 
     # -- samples --------------------------------------------------------------------------------
@@ -75,7 +74,6 @@ class SB3ColavVecEnv(VecEnv):
 
     def _start(self, rows: np.ndarray, info: dict) -> None:
         self._t[rows] = 0
-        self._ep_start[rows] = time.time()
         self._record(rows, info, info["obstacle_distance"][rows])
 
     # -- VecEnv ---------------------------------------------------------------------------------
