@@ -60,3 +60,32 @@ def test_rk4_on_floats_equals_rk4_on_arrays(model, dt):
     for j in range(n):
         one = m.step(tuple(X[:, j]), (a0[j], a1[j]), dt)
         assert np.array_equal(np.array(one), arrays[:, j])
+
+
+def _path_cases(rng):
+    for k in range(150):  # training paths of every length, lateral spread and spacing
+        p = random_training_path(rng, rng.uniform(300.0, 12000.0), rng.uniform(0.0, 0.5))
+        yield p.waypoints, (1.0, 0.5, 2.0)[k % 3]
+    for _ in range(60):  # random walks: sharp turns, loops through +-pi, 2-8 waypoints
+        yield np.cumsum(rng.normal(0.0, 500.0, (int(rng.integers(2, 9)), 2)), axis=0), 1.0
+    yield np.array([[0.0, 0.0], [1000.0, 0.0]]), 1.0                     # straight, 2 points
+    yield np.array([[0.0, 0.0], [1000.0, 0.0], [2000.0, 0.0]]), 1.0      # zero slopes in y
+    yield np.array([[0.0, 0.0], [0.0, 1000.0], [500.0, 1000.0], [500.0, 2000.0]]), 1.0
+    yield np.array([[0.0, 0.0], [-1000.0, 10.0], [-2000.0, 0.0], [-3000.0, 10.0]]), 1.0
+    yield np.array([[0.0, 0.0], [1000.0, 500.0], [0.0, 1000.0], [-1000.0, 500.0],
+                    [0.0, 0.1]]), 1.0                                      # a near-closed loop
+
+
+@pytest.mark.skipif(not kernels.PATH_ENABLED, reason="numba not installed or numpy != libm")
+def test_path_tables_equal_numpy_reference():
+    """The compiled path construction gives scipy's PCHIP + numpy's tables bit for bit."""
+    rng = np.random.default_rng(3)
+    for wp, ds in _path_cases(rng):
+        p = Path(wp, ds)                       # compiled
+        ref = Path.__new__(Path)
+        chord = np.hypot(*np.diff(wp, axis=0).T)
+        n = ref._build_numpy(np.asarray(wp, float), chord, ds)
+        assert p._last == n - 1
+        assert (p.length, p.ds) == (ref.length, ref.ds)
+        for name in ("s_table", "x_table", "y_table", "angle_table"):
+            assert np.array_equal(getattr(p, name), getattr(ref, name)), name

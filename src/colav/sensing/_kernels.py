@@ -30,23 +30,7 @@ from colav.kernels import _jit
 __all__ = ["ENABLED", "POOL_ENABLED", "cast_rays", "pool"]
 
 
-def _numpy_uses_libm() -> bool:
-    """True if numpy's float64 cos, sin, arcsin and arctan2 loops give libm's results (those
-    of ``math``, which the compiled loops call) on a fixed sample. Where numpy dispatches them
-    to its own SIMD code (e.g. SVML on AVX-512 CPUs) the last bits may differ, and the numpy
-    reference is used instead."""
-    rng = np.random.default_rng(20240601)
-    v = rng.uniform(-10.0, 10.0, 512)
-    w = rng.uniform(-1.0, 1.0, 512)
-    p, q = rng.uniform(-3000.0, 3000.0, (2, 512))
-    return (np.cos(v).tolist() == [math.cos(t) for t in v.tolist()]
-            and np.sin(v).tolist() == [math.sin(t) for t in v.tolist()]
-            and np.arcsin(w).tolist() == [math.asin(t) for t in w.tolist()]
-            and np.arctan2(p, q).tolist() == [math.atan2(a, b) for a, b in zip(p.tolist(),
-                                                                                q.tolist())])
-
-
-ENABLED = _kernels.ENABLED and _numpy_uses_libm()
+ENABLED = _kernels.ENABLED and _kernels.NUMPY_USES_LIBM
 """Whether :func:`colav.sensing.rangefinder.cast_rays_batch` runs the compiled loop: numba is
 enabled (:data:`colav.kernels.ENABLED`) and numpy's transcendental loops are libm's."""
 
