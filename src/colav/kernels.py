@@ -53,24 +53,40 @@ def _compiled_hypot(p, q, out):
         out[i] = np.hypot(p[i], q[i])
 
 
+def _libm_hypot(p: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """libm's ``hypot`` (what compiled code calls) elementwise: through ctypes where libm is
+    found, else a compiled loop (Python's ``math.hypot`` has its own algorithm)."""
+    try:
+        import ctypes
+        import ctypes.util
+
+        lib = ctypes.CDLL(ctypes.util.find_library("m") or "libm.so.6")
+        f = lib.hypot
+        f.restype, f.argtypes = ctypes.c_double, [ctypes.c_double, ctypes.c_double]
+        return np.array([f(a, b) for a, b in zip(p.tolist(), q.tolist())])
+    except (OSError, AttributeError):  # pragma: no cover - platform without a findable libm
+        out = np.empty(len(p))
+        _jit(_compiled_hypot)(p, q, out)
+        return out
+
+
 def _numpy_uses_libm() -> bool:
     """True if numpy's float64 cos, sin, arcsin, arctan2 and hypot loops give the results of
     the libm functions that the compiled loops call, on a fixed sample (cos ... arctan2 against
-    ``math``; hypot against a compiled loop, since Python's ``math.hypot`` has its own
-    algorithm). Where numpy dispatches them to its own SIMD code (e.g. SVML on AVX-512 CPUs)
-    the last bits may differ, and the kernels that call them defer to the numpy reference."""
+    ``math``; hypot against libm's, since Python's ``math.hypot`` has its own
+    algorithm: :func:`_libm_hypot`). Where numpy dispatches them to its own SIMD code (e.g. SVML
+    on AVX-512 CPUs) the last bits may differ, and the kernels that call them defer to the numpy
+    reference."""
     rng = np.random.default_rng(20240601)
     v = rng.uniform(-10.0, 10.0, 512)
     w = rng.uniform(-1.0, 1.0, 512)
     p, q = rng.uniform(-3000.0, 3000.0, (2, 512))
-    hyp = np.empty(512)
-    _jit(_compiled_hypot)(p, q, hyp)
     return (np.cos(v).tolist() == [math.cos(t) for t in v.tolist()]
             and np.sin(v).tolist() == [math.sin(t) for t in v.tolist()]
             and np.arcsin(w).tolist() == [math.asin(t) for t in w.tolist()]
             and np.arctan2(p, q).tolist() == [math.atan2(a, b) for a, b in zip(p.tolist(),
                                                                                 q.tolist())]
-            and np.array_equal(np.hypot(p, q), hyp))
+            and np.array_equal(np.hypot(p, q), _libm_hypot(p, q)))
 
 
 NUMPY_USES_LIBM = _numpy_uses_libm()
@@ -273,11 +289,8 @@ def ship_edges(pos, vel, verts, svalid, rad, nships, rows, x, y, max_range, hull
     return (out_a[:n], out_b[:n], out_v[:n], out_t[:n], out_m[:n]), cand[:nc]
 
 
-def _sign(v):
+def _sign(v: float) -> float:
     return 1.0 if v > 0.0 else (-1.0 if v < 0.0 else (0.0 if v == 0.0 else v))
-
-
-_sign = _jit(_sign)
 
 
 def _pchip_edge(h0, h1, m0, m1):
@@ -289,87 +302,81 @@ def _pchip_edge(h0, h1, m0, m1):
     return d
 
 
-_pchip_edge = _jit(_pchip_edge)
+def pchip_coefficients(c, wp) -> np.ndarray:
+    """``(4, m - 1, 2)`` polynomial coefficients of ``scipy.interpolate.PchipInterpolator(c,
+    wp, axis=0)`` (its ``.c``), in scipy's arithmetic on Python floats (``m`` is a handful of
+    waypoints: no array call pays here)."""
+    c = [float(v) for v in c]
+    m = len(c)
+    coef = np.empty((4, m - 1, 2))
+    for col in range(2):
+        y = [float(v) for v in wp[:, col]]
+        hk = [c[k + 1] - c[k] for k in range(m - 1)]
+        mk = [(y[k + 1] - y[k]) / hk[k] for k in range(m - 1)]
+        dk = [0.0] * m
+        if m == 2:
+            dk = [mk[0], mk[0]]
+        else:
+            for k in range(m - 2):
+                if _sign(mk[k + 1]) != _sign(mk[k]) or mk[k + 1] == 0 or mk[k] == 0:
+                    continue
+                w1 = 2 * hk[k + 1] + hk[k]
+                w2 = hk[k + 1] + 2 * hk[k]
+                dk[k + 1] = 1.0 / ((w1 / mk[k] + w2 / mk[k + 1]) / (w1 + w2))
+            dk[0] = _pchip_edge(hk[0], hk[1], mk[0], mk[1])
+            dk[-1] = _pchip_edge(hk[-1], hk[-2], mk[-1], mk[-2])
+        for k in range(m - 1):  # CubicHermiteSpline
+            slope = (y[k + 1] - y[k]) / hk[k]
+            t = (dk[k] + dk[k + 1] - 2 * slope) / hk[k]
+            coef[:, k, col] = (t / hk[k], (slope - dk[k]) / hk[k] - t, dk[k], y[k])
+    return coef
 
 
-def _path_fine(wp, c, n_fine):
-    """Chord-length PCHIP through ``wp`` (cumulative chord ``c``) sampled at ``n_fine`` chord
-    values, and the sampled curve's cumulative arc length: ``(xq, yq, s_fine)``."""
+def _path_fine(wp, c, coef, xq, yq, s_fine):
+    """Fills ``xq, yq`` with the chord-length PCHIP (coefficients ``coef``; a straight line for
+    two waypoints) at ``len(xq)`` chord values (np.linspace) and ``s_fine`` with the sampled
+    curve's cumulative arc length."""
     m = wp.shape[0]
+    n_fine = xq.shape[0]
     c_end = c[m - 1]
     step = c_end / (n_fine - 1)
-    xq = np.empty(n_fine)
-    yq = np.empty(n_fine)
-    if m == 2:
-        for i in range(n_fine):
-            q = c_end if i == n_fine - 1 else i * step + 0.0
+    seg = 0
+    for i in range(n_fine):
+        q = c_end if i == n_fine - 1 else i * step + 0.0
+        if m == 2:
             xq[i] = wp[0, 0] + (wp[1, 0] - wp[0, 0]) * q / c_end
             yq[i] = wp[0, 1] + (wp[1, 1] - wp[0, 1]) * q / c_end
-    else:
-        # scipy.interpolate.PchipInterpolator's derivatives and CubicHermiteSpline's
-        # coefficients, per coordinate, in their arithmetic
-        coef = np.empty((4, m - 1, 2))
-        for col in range(2):
-            hk = np.empty(m - 1)
-            mk = np.empty(m - 1)
-            for k in range(m - 1):
-                hk[k] = c[k + 1] - c[k]
-                mk[k] = (wp[k + 1, col] - wp[k, col]) / hk[k]
-            dk = np.zeros(m)
-            for k in range(m - 2):
-                if (_sign(mk[k + 1]) != _sign(mk[k])) or mk[k + 1] == 0 or mk[k] == 0:
-                    dk[k + 1] = 0.0
-                else:
-                    w1 = 2 * hk[k + 1] + hk[k]
-                    w2 = hk[k + 1] + 2 * hk[k]
-                    dk[k + 1] = 1.0 / ((w1 / mk[k] + w2 / mk[k + 1]) / (w1 + w2))
-            dk[0] = _pchip_edge(hk[0], hk[1], mk[0], mk[1])
-            dk[m - 1] = _pchip_edge(hk[m - 2], hk[m - 3], mk[m - 2], mk[m - 3])
-            for k in range(m - 1):
-                dxr = c[k + 1] - c[k]
-                slope = (wp[k + 1, col] - wp[k, col]) / dxr
-                t = (dk[k] + dk[k + 1] - 2 * slope) / dxr
-                coef[0, k, col] = t / dxr
-                coef[1, k, col] = (slope - dk[k]) / dxr - t
-                coef[2, k, col] = dk[k]
-                coef[3, k, col] = wp[k, col]
-        seg = 0
-        for i in range(n_fine):
-            q = c_end if i == n_fine - 1 else i * step + 0.0
-            while seg < m - 2 and q >= c[seg + 1]:  # PPoly's interval: c[seg] <= q < c[seg+1]
-                seg += 1
-            s = q - c[seg]
-            for col in range(2):  # scipy's evaluate_poly1: sum of c[k] * s**(3-k), Horner-free
-                res = 0.0
-                z = 1.0
-                for kp in range(4):
-                    res = res + coef[3 - kp, seg, col] * z * 1.0
-                    if kp < 3:
-                        z *= s
-                if col == 0:
-                    xq[i] = res
-                else:
-                    yq[i] = res
-    s_fine = np.empty(n_fine)
+            continue
+        while seg < m - 2 and q >= c[seg + 1]:  # PPoly's interval: c[seg] <= q < c[seg+1]
+            seg += 1
+        s = q - c[seg]
+        for col in range(2):  # scipy's evaluate_poly1: sum of c[k] * s**(3-k), in that order
+            res = 0.0
+            z = 1.0
+            for kp in range(4):
+                res = res + coef[3 - kp, seg, col] * z * 1.0
+                if kp < 3:
+                    z *= s
+            if col == 0:
+                xq[i] = res
+            else:
+                yq[i] = res
     s_fine[0] = 0.0
     acc = 0.0
     for i in range(n_fine - 1):
         acc += np.hypot(xq[i + 1] - xq[i], yq[i + 1] - yq[i])
         s_fine[i + 1] = acc
-    return xq, yq, s_fine
 
 
 _path_fine = _jit(_path_fine)
 
 
-def _path_table(xq, yq, s_fine, n):
-    """Uniform arc-length tables of position and unwrapped tangent angle (np.linspace,
-    np.interp, np.gradient and np.unwrap in their arithmetic)."""
+def _path_table(xq, yq, s_fine, st, xt, yt, raw, at):
+    """Fills the uniform arc-length tables ``st, xt, yt, at`` of position and unwrapped tangent
+    angle (np.linspace, np.interp, np.gradient and np.unwrap in their arithmetic)."""
     length = s_fine[-1]
     nf = s_fine.shape[0]
-    st = np.empty(n)
-    xt = np.empty(n)
-    yt = np.empty(n)
+    n = st.shape[0]
     step = length / (n - 1)
     for i in range(n):
         st[i] = length if i == n - 1 else i * step + 0.0
@@ -384,7 +391,6 @@ def _path_table(xq, yq, s_fine, n):
             h = s_fine[j + 1] - s_fine[j]
             xt[i] = (xq[j + 1] - xq[j]) / h * (v - s_fine[j]) + xq[j]
             yt[i] = (yq[j + 1] - yq[j]) / h * (v - s_fine[j]) + yq[j]
-    raw = np.empty(n)
     for i in range(n):
         if i == 0:
             gx, gy = (xt[1] - xt[0]) / 1.0, (yt[1] - yt[0]) / 1.0
@@ -393,7 +399,6 @@ def _path_table(xq, yq, s_fine, n):
         else:
             gx, gy = (xt[i + 1] - xt[i - 1]) / 2.0, (yt[i + 1] - yt[i - 1]) / 2.0
         raw[i] = math.atan2(gy, gx)
-    at = np.empty(n)
     at[0] = raw[0]
     corr = 0.0
     for i in range(1, n):
@@ -406,7 +411,6 @@ def _path_table(xq, yq, s_fine, n):
             pc = ddmod - dd
         corr += pc
         at[i] = raw[i] + corr
-    return st, xt, yt, at
 
 
 _path_table = _jit(_path_table)
@@ -419,8 +423,11 @@ def path_tables(wp: np.ndarray, ds: float):
     wp = np.ascontiguousarray(wp, float)
     c = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(wp, axis=0).T))])
     n_fine = max(2000, int(c[-1] / (0.25 * ds)) + 1)
-    xq, yq, s_fine = _path_fine(wp, c, n_fine)
+    coef = pchip_coefficients(c, wp) if len(wp) > 2 else np.zeros((4, 1, 2))
+    xq, yq, s_fine = np.empty(n_fine), np.empty(n_fine), np.empty(n_fine)
+    _path_fine(wp, c, coef, xq, yq, s_fine)
     length = float(s_fine[-1])
     n = max(2, int(math.ceil(length / ds)) + 1)
-    st, xt, yt, at = _path_table(xq, yq, s_fine, n)
+    st, xt, yt, raw, at = (np.empty(n) for _ in range(5))
+    _path_table(xq, yq, s_fine, st, xt, yt, raw, at)
     return length, length / (n - 1), st, xt, yt, at
