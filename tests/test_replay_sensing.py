@@ -2,9 +2,10 @@
 equal the observations the agent saw, bit for bit (issue 17, "one pipeline").
 
 The replay rebuilds each recorded sample (own pose, target ships at their recorded position,
-velocity and heading, circles, the ``meta["map"]`` land) and calls
-:func:`colav.sensing.pipeline.sense`, the function the env calls; the same inputs through the
-same arithmetic give identical floats, so the comparison is exact.
+velocity and heading, circles, the ``meta["map"]`` land) in a sensing-only
+:class:`colav.sim.batch.BatchSim` and senses it with :meth:`~colav.sim.batch.BatchSim.sense`,
+the gather and sensing call the env makes; the same inputs through the same arithmetic give
+identical floats, so the comparison is exact.
 """
 
 import gymnasium as gym

@@ -9,11 +9,11 @@ Each frame is drawn by :class:`colav.rendering.Renderer2D` (the same view as the
 * the closest point is the path point at ``progress x path length``, the look-ahead point lies
   ``lookahead`` metres further on (default 3000 m, the env default);
 * the sensor rays and the sector distances are **recomputed** from the recorded state (own
-  pose, target ships, circles, land) by :func:`record_sensing`, which calls the env's own
-  sensing (:func:`colav.sensing.pipeline.sense`) with ``sensor`` (default
-  :class:`~colav.sensing.rangefinder.SensorConfig`, the env default): for a record of an env
-  with that sensor the replayed sector features equal the agent's observation bit for bit
-  (tested);
+  pose, target ships, circles, land) by :func:`record_sensing`, which senses with the env's
+  own sensing (:meth:`colav.sim.batch.BatchSim.sense` of a sensing-only core) with ``sensor``
+  (default :class:`~colav.sensing.rangefinder.SensorConfig`, the env default): for a record of
+  an env with that sensor the replayed sector features equal the agent's observation bit for
+  bit (tested);
 * a record has no per-step COLREG labels, so the panel's COLREG entry reads "none";
 * land is drawn when the record's ``meta["map"]`` region can be loaded (see
   :func:`colav.plotting.trajectories.load_land`), and also used by the recomputed rays.
@@ -51,30 +51,33 @@ def _along(path: np.ndarray, s_tab: np.ndarray, s: float) -> np.ndarray:
 
 def record_sensing(record, land=None, sensor=None, steps=None) -> Iterator:
     """Yield ``(k, Sensing)`` for the samples ``steps`` (default all) of ``record``: what the
-    agent's rangefinder read at sample k, from :func:`colav.sensing.pipeline.sense` (the env's
-    one sensing call) on the recorded own pose, target ships, circles and land.
+    agent's rangefinder read at sample k, from the env's one sensing gather
+    (:meth:`colav.sim.batch.BatchSim.sense`) on the recorded own pose, target ships (frozen at
+    their recorded state), circles and land. One sensing-only core serves the whole record:
+    circles and land are packed once, pose and ships set per sample.
 
     ``land``: shapely polygons, default the record's ``meta["map"]`` region;
     ``sensor``: the env's :class:`~colav.sensing.rangefinder.SensorConfig` (default config).
     """
     from colav.plotting.trajectories import load_land
-    from colav.sensing.pipeline import make_pooler, sense
     from colav.sensing.rangefinder import SensorConfig
+    from colav.sim.batch import BatchSim
     from colav.world.obstacles import StaticCircles, StaticPolygons, TargetShips
 
-    sc = sensor or SensorConfig()
-    pooler = make_pooler(sc)
+    sim = BatchSim.for_sensing(sensor or SensorConfig())
     land = load_land(record.meta.get("map")) if land is None else land
-    polygons = StaticPolygons(land or ())
+    sim.set_land(0, StaticPolygons(land or ()))
     c = np.asarray(record.circles, float).reshape(-1, 3)
-    circles = StaticCircles(c[:, :2], c[:, 2])
+    sim.set_circles(0, StaticCircles(c[:, :2], c[:, 2]))
     n_ships = record.ship_pos.shape[1]
     for k in range(record.n_steps + 1) if steps is None else steps:
         ships = TargetShips.at_state(record.ship_pos[k], record.ship_vel[k],
                                      record.ship_heading[k], record.ship_length,
                                      record.ship_beam) if n_ships else None
         x, y, psi = (float(v) for v in record.own[k, :3])
-        yield k, sense(sc, pooler, x, y, psi, ships, circles, polygons)
+        sim.set_pose(0, x, y, psi)
+        sim.set_ships(0, ships)
+        yield k, sim.reading(0)
 
 
 def record_snapshots(record, land=None, sensor=None, lookahead: float = 3000.0,

@@ -1,10 +1,14 @@
 """The one sensing pipeline: rays, sector pooling and the sector features of the observation.
 
-:func:`sense` is what :class:`colav.envs.colav_env.ColavEnv` calls after every reset and step,
-and what the replay (:func:`colav.plotting.video.record_sensing`, hence every video frame)
-calls on a state rebuilt from an :class:`~colav.evaluation.records.EpisodeRecord`; there is no
-second copy. Given the same own pose, target-ship state, circles and land it returns the same
-scan, sector distances and sector velocities, bit for bit.
+:func:`sense_batch` is the one sensing computation: the batched simulation core
+(:meth:`colav.sim.batch.BatchSim.sense`, hence :class:`colav.envs.colav_env.ColavEnv` and the
+vector env after every reset and step) gathers what each member sees (target-ship hull edges
+within range, facing land edges, static circles) and calls it; the replay
+(:func:`colav.plotting.video.record_sensing`, hence every video frame) senses a state rebuilt
+from an :class:`~colav.evaluation.records.EpisodeRecord` through the same
+:meth:`~colav.sim.batch.BatchSim.sense` of a sensing-only core, and so does :func:`sense`, the
+one-pose form. There is no second gather: given the same own pose, target-ship state, circles
+and land they return the same scan, sector distances and sector velocities, bit for bit.
 
 :func:`sector_features` turns them into the ``3 D`` sector entries of the observation
 (closeness, v_x, v_y per sector, scaled and clipped as in the observation box).
@@ -12,7 +16,7 @@ scan, sector distances and sector velocities, bit for bit.
 :func:`sense_batch` and :func:`sector_features_batch` do the same for ``N`` own ships
 ("members") at once, from obstacles the caller has gathered into flat arrays with a member
 index; member ``i`` of the result equals the one-member call on member ``i``'s obstacles bit for
-bit. :func:`sense` and :func:`sector_features` are their one-member forms.
+bit. :func:`sector_features` is the one-member form of :func:`sector_features_batch`.
 """
 
 from __future__ import annotations
@@ -66,32 +70,24 @@ def sense(sensor: SensorConfig, pooler: SectorPooler, x: float, y: float, psi: f
           ships=None, circles=None, polygons=None) -> Sensing:
     """Scan from (x, y) with heading ``psi`` and pool the scan into sectors.
 
-    Gathers the target ships' hull edges and the land edges facing (x, y), then reads member 0
-    of :func:`sense_batch` with one own ship.
+    A one-member sensing-only :class:`~colav.sim.batch.BatchSim` with the ships frozen at
+    their current state: the env's own gather and :func:`sense_batch` call
+    (:meth:`colav.sim.batch.BatchSim.sense`). To sense many poses of one scene, build the core
+    once as :func:`colav.plotting.video.record_sensing` does.
 
     Args:
         ships: :class:`~colav.world.obstacles.TargetShips` (or None).
         circles: :class:`~colav.world.obstacles.StaticCircles` (or None).
         polygons: :class:`~colav.world.obstacles.StaticPolygons` (land; or None).
     """
-    if ships is not None and len(ships):
-        a, b, vel, owner = ships.segments(x, y, within=sensor.range)
-    else:
-        a = b = vel = owner = None
-    if polygons is not None and len(polygons):
-        idx = polygons.edges_facing(x, y, polygons.edges_near(x, y, sensor.range))
-        pa, pb = polygons.a[idx], polygons.b[idx]
-        if a is None:
-            a, b = pa, pb
-            vel, owner = np.zeros((len(idx), 2)), np.full(len(idx), -1)
-        else:
-            a, b = np.concatenate([a, pa]), np.concatenate([b, pb])
-            vel = np.concatenate([vel, np.zeros((len(idx), 2))])
-            owner = np.concatenate([owner, np.full(len(idx), -1)])
-    has_c = circles is not None and len(circles)
-    return sense_batch(sensor, pooler, (x,), (y,), (psi,),
-                       (circles.centers, circles.radii, None) if has_c else None,
-                       (a, b, vel, owner, None) if a is not None else None).member(0)
+    from colav.sim.batch import BatchSim  # colav.sim.batch imports this module
+
+    sim = BatchSim.for_sensing(sensor, pooler)
+    sim.set_pose(0, x, y, psi)
+    sim.set_circles(0, circles)
+    sim.set_land(0, polygons)
+    sim.set_ships(0, ships)
+    return sim.reading(0)
 
 
 def sense_batch(sensor: SensorConfig, pooler: SectorPooler, x, y, psi, circles=None,

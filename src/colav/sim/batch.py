@@ -9,8 +9,9 @@ design, :class:`~colav.envs.colav_env.EnvConfig`) in arrays and advances all of 
    ships with their own behaviour (timed tracks, reactive COLREG ships) are advanced by their
    :class:`~colav.world.obstacles.TargetShips` object and copied in;
 3. **guidance**: :func:`colav.guidance.batch.project` on padded path tables;
-4. **sensing**: :func:`colav.sensing.pipeline.sense_batch` (one ray expansion over all members'
-   circles, ship hulls and facing land edges; pooling and sector velocities);
+4. **sensing** (:meth:`BatchSim.sense`): the members' target-ship hull edges within range and
+   facing land edges, then :func:`colav.sensing.pipeline.sense_batch` (one ray expansion over
+   all members' circles, ship hulls and land edges; pooling and sector velocities);
 5. **collision**: exact hull tests on candidate (member, obstacle) pairs only; land uses a
    per-member clearance (the exact distance to the nearest edge at the last check, from a local
    STRtree query): no test is needed until the ship has moved that far, minus its hull radius;
@@ -20,6 +21,14 @@ Every member's result depends only on its own state: the reductions are per memb
 member's own order, so member ``i`` of a batch equals the same member stepped alone
 (:class:`~colav.envs.colav_env.ColavEnv` is this core with one member). The tests check it bit
 for bit for every registered scenario.
+
+The sensing step (:meth:`BatchSim.sense`) is the only gather of what the sensor sees, the
+replay's included: :meth:`BatchSim.for_sensing` makes a core without scenario, reward or
+dynamics whose members are set to a pose, circles, land and target ships frozen at a recorded
+state (:meth:`~BatchSim.set_pose`, :meth:`~BatchSim.set_circles`, :meth:`~BatchSim.set_land`,
+:meth:`~BatchSim.set_ships`) and read with :meth:`~BatchSim.reading`;
+:func:`colav.sensing.pipeline.sense` and :func:`colav.plotting.video.record_sensing` (every
+video frame) sense that way.
 """
 
 from __future__ import annotations
@@ -35,9 +44,9 @@ from colav.geometry import ship_outline
 from colav.guidance.batch import NavArrays, PathTables, project
 from colav.guidance.path_following import NavFeatures
 from colav.rewards.base import BatchTransition, Transition
-from colav.sensing.pipeline import sector_features_batch, sense_batch
+from colav.sensing.pipeline import make_pooler, sector_features_batch, sense_batch
 from colav.sensing.rangefinder import ray_angles
-from colav.world.obstacles import TargetShips
+from colav.world.obstacles import StaticCircles, TargetShips
 from colav.world.world import _point_segment_distance
 
 _NEXT = np.array([1, 2, 3, 4, 0])
@@ -78,15 +87,19 @@ class BatchSim:
         model: the own-ship :class:`~colav.dynamics.cybership2.VesselModel`.
         pooler: the :class:`~colav.sensing.sectors.SectorPooler` of ``config.sensor``.
         bounds: (low, high) float64 arrays of the observation box.
+        sensor: the :class:`~colav.sensing.rangefinder.SensorConfig` (default
+            ``config.sensor``). A sensing-only core (:meth:`for_sensing`) has a sensor and a
+            pooler and None for scenario, reward_fn, config, model and bounds.
     """
 
-    def __init__(self, n: int, scenario, reward_fn, config, model, pooler, bounds):
+    def __init__(self, n: int, scenario, reward_fn, config, model, pooler, bounds, *,
+                 sensor=None):
         self.n = int(n)
         self.scenario, self.reward_fn, self.config = scenario, reward_fn, config
         self.model, self.pooler = model, pooler
-        self.sensor = config.sensor
+        self.sensor = config.sensor if sensor is None else sensor
         self.ray_angles = ray_angles(self.sensor.n_rays)
-        self._low, self._high = bounds
+        self._low, self._high = bounds if bounds is not None else (np.zeros(0), np.zeros(0))
         self.n_features = len(self._low)
         n = self.n
         self.all = np.arange(n)
@@ -129,6 +142,15 @@ class BatchSim:
         self._packed: list = [[None] * 5 for _ in range(n)]
         self._tracks = _Tracks(n)
 
+    @classmethod
+    def for_sensing(cls, sensor, pooler=None, n: int = 1) -> BatchSim:
+        """A sensing-only core of ``n`` members (no scenario, reward, dynamics or observation):
+        set each member with :meth:`set_pose`, :meth:`set_circles`, :meth:`set_land` and
+        :meth:`set_ships`, then read it with :meth:`reading` (or :meth:`sense`). ``pooler``
+        defaults to :func:`colav.sensing.pipeline.make_pooler` of ``sensor``."""
+        return cls(n, None, None, None, None, make_pooler(sensor) if pooler is None else pooler,
+                   None, sensor=sensor)
+
     # -- members --------------------------------------------------------------------------------
     def reset_member(self, i: int, rng: np.random.Generator) -> None:
         """Build a new episode for member ``i`` from its RNG ``rng`` (the scenario's draws)."""
@@ -167,14 +189,33 @@ class BatchSim:
             self._pack_ships(i, w)
             p[3] = w.ships
         if w.polygons is not p[4]:
-            poly = w.polygons
-            self.land[i] = poly if len(poly) else None
-            self.has_land[i] = bool(len(poly))
-            self._land_cache[i] = None
-            self._land_key[i] = (0.0, 0.0, -1.0)
-            self._land_cnt[i] = 0
-            self._clear_r[i] = -np.inf
-            p[4] = poly
+            self._pack_land(i, w.polygons)
+            p[4] = w.polygons
+
+    def set_pose(self, i: int, x: float, y: float, psi: float) -> None:
+        """Put member ``i``'s own ship at (x, y) with heading ``psi`` (sensing-only use)."""
+        self.X[:3, i] = (x, y, psi)
+
+    def set_circles(self, i: int, circles) -> None:
+        """Member ``i``'s static circles (:class:`~colav.world.obstacles.StaticCircles`, or
+        None for none)."""
+        self._pack_circles(i, StaticCircles.empty() if circles is None else circles)
+
+    def set_land(self, i: int, polygons) -> None:
+        """Member ``i``'s land (:class:`~colav.world.obstacles.StaticPolygons`, or None)."""
+        self._pack_land(i, () if polygons is None else polygons)
+
+    def set_ships(self, i: int, ships) -> None:
+        """Member ``i``'s target ships frozen at their current state (positions, velocities,
+        hulls and radii copied from ``ships``, e.g. a
+        :meth:`~colav.world.obstacles.TargetShips.at_state` object; None for none). They are
+        held like ships with their own behaviour, so no traffic update overwrites them, and
+        they are never moved in time (``at_state`` ships have no constant velocity)."""
+        k = 0 if ships is None else len(ships)
+        self._ship_rows(i, k, True)
+        if k:
+            self.rad[i, :k] = ships.radius
+            self._copy_ships(i, ships)
 
     def _pack_circles(self, i: int, c) -> None:
         k = len(c)
@@ -185,9 +226,17 @@ class BatchSim:
         self.cc[i, :k], self.cr[i, :k], self.cvalid[i, :k] = c.centers, c.radii, True
         self._circles_flat = None
 
-    def _pack_ships(self, i: int, w) -> None:
-        s = w.ships
-        k = len(s)
+    def _pack_land(self, i: int, poly) -> None:
+        self.land[i] = poly if len(poly) else None
+        self.has_land[i] = bool(len(poly))
+        self._land_cache[i] = None
+        self._land_key[i] = (0.0, 0.0, -1.0)
+        self._land_cnt[i] = 0
+        self._clear_r[i] = -np.inf
+
+    def _ship_rows(self, i: int, k: int, obj: bool) -> None:
+        """Make room for ``k`` ships in member ``i``'s rows (ships with their own behaviour,
+        copied in, if ``obj``; no timed tracks)."""
         if k > self.p0.shape[1]:
             for name in ("p0", "v0", "rot", "pos", "vel", "verts"):
                 setattr(self, name, _grow(getattr(self, name), k))
@@ -196,13 +245,18 @@ class BatchSim:
         self.svalid[i] = False
         self.svalid[i, :k] = True
         self.nships[i] = k
-        self.obj_ships[i] = bool(k) and type(s) is not TargetShips
+        self.obj_ships[i] = obj
         self._tracks.clear(i)
+
+    def _pack_ships(self, i: int, w) -> None:
+        s = w.ships
+        k = len(s)
+        self._ship_rows(i, k, bool(k) and type(s) is not TargetShips)
         if k:
             self.rad[i, :k] = s.radius
             if self.obj_ships[i]:
                 s.set_time(float(self.time[i]))
-                self._copy_ships(i)
+                self._copy_ships(i, s)
             else:
                 self.p0[i, :k], self.v0[i, :k] = s.p0, s.v0
                 c_, s_ = np.cos(s.course0)[:, None], np.sin(s.course0)[:, None]
@@ -211,8 +265,7 @@ class BatchSim:
                 if s._tk.size:
                     self._tracks.load(i, s, float(self.time[i]))
 
-    def _copy_ships(self, i: int) -> None:
-        s = self.worlds[i].ships
+    def _copy_ships(self, i: int, s) -> None:
         k = len(s)
         self.pos[i, :k], self.vel[i, :k], self.verts[i, :k] = s.position, s.velocity, s.vertices
 
@@ -253,7 +306,7 @@ class BatchSim:
             w.own = self._packed[i][0] = self.state(i)
             w.time = float(self.time[i])
             w.ships.set_time(w.time)
-            self._copy_ships(i)
+            self._copy_ships(i, w.ships)
         return prev
 
     def evaluate(self, m: np.ndarray, prev: np.ndarray, action: np.ndarray) -> Evaluation:
@@ -301,39 +354,7 @@ class BatchSim:
             valid = self.svalid[m]
         else:
             valid = None
-        # sensing: target-ship hull edges within range, and the hull-collision candidates
-        segs = []
-        ship_cand = None
-        if valid is not None:
-            if kernels.ENABLED:
-                edges, ship_cand = kernels.ship_edges(self.pos, self.vel, self.verts,
-                                                      self.svalid, self.rad, self.nships, m,
-                                                      x, y, sc.range, self.hull_radius[m])
-                if len(edges[4]):
-                    segs.append(edges)
-            else:
-                pos, vel, verts = self.pos[m], self.vel[m], self.verts[m]
-                d_ship = np.hypot(pos[..., 0] - x[:, None], pos[..., 1] - y[:, None])
-                seen = valid & (d_ship - self.rad[m] < sc.range)
-                mi, si = np.nonzero(seen)
-                if mi.size:
-                    v = verts[mi, si]
-                    segs.append((v.reshape(-1, 2), v[:, _NEXT].reshape(-1, 2),
-                                 np.repeat(vel[mi, si], 5, axis=0), np.repeat(si, 5),
-                                 np.repeat(mi, 5)))
-                ship_cand = np.argwhere(valid & (d_ship < self.rad[m]
-                                                 + self.hull_radius[m][:, None]))
-        land = self._land_segments(m, x, y)
-        if land is not None:
-            segs.append(land)
-        if not segs:
-            segments = None
-        elif len(segs) == 1:
-            segments = segs[0]
-        else:
-            segments = tuple(np.concatenate([a[k] for a in segs]) for k in range(5))
-        circles = self._circles(m)
-        sensing = sense_batch(sc, self.pooler, x, y, psi, circles=circles, segments=segments)
+        sensing, circles, ship_cand = self.sense(m, x, y, psi)
         # collision
         hull = self._hulls(m, X)
         collision = np.zeros(len(m), bool)
@@ -389,6 +410,60 @@ class BatchSim:
         ev = Evaluation(m, nav, sensing, terms, collision, reached, obs.astype(np.float32))
         self.last = ev
         return ev
+
+    def sense(self, m: np.ndarray, x: np.ndarray, y: np.ndarray, psi: np.ndarray):
+        """The sensor readings of the members ``m`` (sorted indices) at the own poses ``x, y,
+        psi`` (their rows of ``X``, contiguous): the target-ship hull edges within sensor range
+        (bounding-circle culling), the land edges facing each member (:meth:`_land_segments`)
+        and the static circles, through :func:`colav.sensing.pipeline.sense_batch`.
+
+        Returns ``(sensing, circles, ship_cand)``: the
+        :class:`~colav.sensing.pipeline.BatchSensing`, the flat circles ``(centers, radii,
+        row)`` (or None) and the ``(row, ship)`` pairs near enough for the hull collision test
+        (or None without ships). The one gather of what the sensor sees: the env, the vector
+        env and the replay (:meth:`reading`) all sense through it."""
+        sc = self.sensor
+        segs = []
+        ship_cand = None
+        if self.p0.shape[1]:
+            if kernels.ENABLED:
+                edges, ship_cand = kernels.ship_edges(self.pos, self.vel, self.verts,
+                                                      self.svalid, self.rad, self.nships, m,
+                                                      x, y, sc.range, self.hull_radius[m])
+                if len(edges[4]):
+                    segs.append(edges)
+            else:
+                valid = self.svalid[m]
+                pos, vel, verts = self.pos[m], self.vel[m], self.verts[m]
+                d_ship = np.hypot(pos[..., 0] - x[:, None], pos[..., 1] - y[:, None])
+                seen = valid & (d_ship - self.rad[m] < sc.range)
+                mi, si = np.nonzero(seen)
+                if mi.size:
+                    v = verts[mi, si]
+                    segs.append((v.reshape(-1, 2), v[:, _NEXT].reshape(-1, 2),
+                                 np.repeat(vel[mi, si], 5, axis=0), np.repeat(si, 5),
+                                 np.repeat(mi, 5)))
+                ship_cand = np.argwhere(valid & (d_ship < self.rad[m]
+                                                 + self.hull_radius[m][:, None]))
+        land = self._land_segments(m, x, y)
+        if land is not None:
+            segs.append(land)
+        if not segs:
+            segments = None
+        elif len(segs) == 1:
+            segments = segs[0]
+        else:
+            segments = tuple(np.concatenate([a[k] for a in segs]) for k in range(5))
+        circles = self._circles(m)
+        sensing = sense_batch(sc, self.pooler, x, y, psi, circles=circles, segments=segments)
+        return sensing, circles, ship_cand
+
+    def reading(self, i: int):
+        """Member ``i``'s :class:`~colav.sensing.pipeline.Sensing` at its current pose, through
+        :meth:`sense` (the sensing-only use, :meth:`for_sensing`)."""
+        m = np.array([i], np.intp)
+        X = self.X.take(m, axis=1)
+        return self.sense(m, X[0], X[1], X[2])[0].member(0)
 
     def min_obstacle_distance(self, rows) -> np.ndarray:
         """Distance [m] from each member's own-ship centre to the nearest obstacle boundary

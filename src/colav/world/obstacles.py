@@ -6,7 +6,6 @@ frame: x north, y east (m); courses clockwise from north (rad).
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -192,8 +191,10 @@ class TargetShips:
         for k, tr in enumerate(self.tracks):
             if tr is not None:
                 t, xy = np.asarray(tr[0], float), np.asarray(tr[1], float)
-                if t.ndim != 1 or xy.shape != (len(t), 2) or len(t) < 2 or np.any(np.diff(t) <= 0):
-                    raise ValueError(f"track of ship {k} must be increasing times (m,) and xy (m, 2)")
+                if (t.ndim != 1 or xy.shape != (len(t), 2) or len(t) < 2
+                        or np.any(np.diff(t) <= 0)):
+                    raise ValueError(f"track of ship {k} must be increasing times (m,) and "
+                                     "xy (m, 2)")
                 self.tracks[k] = (t, xy)
         self.tracked = np.array([tr is not None for tr in self.tracks], bool)
         self._index_tracks()
@@ -269,8 +270,9 @@ class TargetShips:
         """Hull edges ``(a, b, owner velocity, owner index)`` seen from (x, y).
 
         With ``within`` only ships whose bounding circle comes within that distance of (x, y)
-        are returned (range culling). :meth:`colav.world.world.World.ship_segments` and the
-        sensing pipeline (:func:`colav.sensing.pipeline.sense`) call it.
+        are returned (range culling). :meth:`colav.world.world.World.ship_segments` calls it
+        (collision distances and tests); the sensing gathers hull edges from the batched
+        core's arrays instead (:meth:`colav.sim.batch.BatchSim.sense`, the same culling).
         """
         v = self.vertices
         if within is not None:
