@@ -11,10 +11,9 @@ member 1 has an obstacle leaves member 0 empty.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pytest
+from _scenes import S_R, assert_scan_equal, flatten, hull, member_scene
 
 import colav.sensing.rangefinder as rangefinder
 from colav.sensing.pipeline import (
@@ -28,70 +27,24 @@ from colav.sensing.rangefinder import SensorConfig, cast_rays, cast_rays_batch
 from colav.sensing.sectors import SectorPooler
 from colav.world.obstacles import StaticCircles, StaticPolygons, TargetShips
 
-S_R = 1500.0
-FIELDS = ("distance", "velocity", "moving", "static", "target")
 SENSOR = SensorConfig()
+TIES = 4
+"""Duplicated leading edges of the scenes with ties."""
 
 
 # --------------------------------------------------------------------------------------------
-# Random scenes
+# Random scenes (tests/_scenes.py)
 # --------------------------------------------------------------------------------------------
-def hull(cx, cy, heading, length, beam):
-    body = np.array([[length / 2, 0.0], [length / 4, beam / 2], [-length / 2, beam / 2],
-                     [-length / 2, -beam / 2], [length / 4, -beam / 2]])
-    c, s = math.cos(heading), math.sin(heading)
-    return np.stack([cx + c * body[:, 0] - s * body[:, 1], cy + s * body[:, 0] + c * body[:, 1]],
-                    1)
-
-
-def member_scene(rng, x, y, n_circles, n_ships, n_land, ties=False, inside=False):
-    """Obstacles of one member around its own position (x, y)."""
-    cc = np.stack([x + rng.uniform(-1800, 1800, n_circles),
-                   y + rng.uniform(-1800, 1800, n_circles)], 1).reshape(-1, 2)
-    cr = rng.uniform(2.0, 300.0, n_circles)
-    if inside and n_circles:
-        cc[0], cr[0] = (x + 4.0, y - 3.0), 40.0
-    a, b, v, t = [], [], [], []
-    for k in range(n_ships):
-        r, brg = rng.uniform(20.0, 1700.0), rng.uniform(-math.pi, math.pi)
-        h = hull(x + r * math.cos(brg), y + r * math.sin(brg), rng.uniform(-4, 4),
-                 rng.uniform(10.0, 250.0), rng.uniform(3.0, 50.0))
-        a.append(h)
-        b.append(np.roll(h, -1, axis=0))
-        v.append(np.repeat(rng.normal(0.0, 5.0, (1, 2)), 5, axis=0))
-        t.append(np.full(5, k))
-    for _ in range(n_land):                       # jagged ring: static edges, no velocity
-        r, brg, m = rng.uniform(150.0, 1700.0), rng.uniform(-math.pi, math.pi), rng.integers(3, 25)
-        ang = np.sort(rng.uniform(0.0, 2 * math.pi, m))
-        rad = rng.uniform(30.0, 500.0) * rng.uniform(0.5, 1.5, m)
-        ring = np.stack([x + r * math.cos(brg) + rad * np.cos(ang),
-                         y + r * math.sin(brg) + rad * np.sin(ang)], 1)
-        a.append(ring)
-        b.append(np.roll(ring, -1, axis=0))
-        v.append(np.zeros((m, 2)))
-        t.append(np.full(m, -1))
-    if a:
-        order = rng.permutation(len(a))           # ships and land interleaved
-        a, b, v, t = (np.concatenate([z[i] for i in order]) for z in (a, b, v, t))
-    else:
-        a, b, v, t = np.zeros((0, 2)), np.zeros((0, 2)), np.zeros((0, 2)), np.zeros(0)
-    t = t.astype(np.intp)
-    if ties and len(a):       # exact duplicates with other owners: ties decided by pair order
-        a, b = np.concatenate([a, a[:4]]), np.concatenate([b, b[:4]])
-        v, t = np.concatenate([v, v[:4] + 1.0]), np.concatenate([t, t[:4] + 50])
-    return dict(x=x, y=y, psi=float(rng.uniform(-4, 4)), cc=cc, cr=cr, a=a, b=b, v=v, t=t)
-
-
 def make_members(seed):
     rng = np.random.default_rng(seed)
     m = [
         member_scene(rng, 0.0, 0.0, 0, 0, 0),                        # no obstacles
         member_scene(rng, 10.0, -20.0, 6, 0, 0, inside=True),        # circles only
         member_scene(rng, -300.0, 200.0, 0, 0, 3),                   # land only
-        member_scene(rng, 50.0, 50.0, 5, 6, 2, ties=True),           # everything, with ties
+        member_scene(rng, 50.0, 50.0, 5, 6, 2, ties=TIES),           # everything, with ties
         member_scene(rng, 1e5, -2e5, 4, 5, 1),                       # far from the others
         member_scene(rng, 0.0, 0.0, 0, 0, 0),                        # no obstacles
-        member_scene(rng, 400.0, -100.0, 3, 8, 1, ties=True),
+        member_scene(rng, 400.0, -100.0, 3, 8, 1, ties=TIES),
     ]
     same = dict(m[3])                     # the same obstacle coordinates as member 3, own pose
     same.update(x=60.0, y=30.0, psi=1.0)  # nearby (its keys must not mix with member 3's)
@@ -100,41 +53,12 @@ def make_members(seed):
     return m
 
 
-def flatten(members, rng=None):
-    """Flat obstacle arrays with member indices; with ``rng`` the members' obstacles are
-    interleaved (random member order per obstacle) keeping each member's relative order."""
-    def interleave(counts):
-        owner = np.repeat(np.arange(len(counts)), counts)
-        if rng is not None:
-            owner = rng.permutation(owner)
-        # position of each of member i's obstacles, in that member's order
-        return owner, np.argsort(np.argsort(owner, kind="stable"), kind="stable")
-
-    cm, cpos = interleave([len(s["cc"]) for s in members])
-    sm, spos = interleave([len(s["a"]) for s in members])
-    cat = lambda key: np.concatenate([s[key] for s in members])  # noqa: E731
-    circ = (cat("cc"), cat("cr"))
-    segs = (cat("a"), cat("b"), cat("v"), cat("t"))
-    # member-major arrays -> arrays in the interleaved order
-    circ = tuple(z[cpos] for z in circ)
-    segs = tuple(z[spos] for z in segs)
-    x, y, psi = (np.array([s[k] for s in members]) for k in ("x", "y", "psi"))
-    return x, y, psi, circ + (cm,), segs + (sm,)
-
-
 def cast_one(s, n_rays=180, member_arrays=False):
     """The N = 1 call on one member's obstacles."""
     zc = np.zeros(len(s["cc"]), np.intp) if member_arrays else None
     zs = np.zeros(len(s["a"]), np.intp) if member_arrays else None
     return cast_rays_batch([s["x"]], [s["y"]], [s["psi"]], n_rays, S_R, s["cc"], s["cr"], zc,
                            s["a"], s["b"], s["v"], s["t"], zs)
-
-
-def assert_scan_equal(a, b):
-    for f in FIELDS:
-        fa, fb = getattr(a, f), getattr(b, f)
-        assert fa.dtype == fb.dtype, f
-        assert np.array_equal(fa, fb), f
 
 
 # --------------------------------------------------------------------------------------------
@@ -178,7 +102,8 @@ def test_many_members_take_the_prefilter_path():
     # member's own call has fewer: the culled set (hence every result) must not change.
     rng = np.random.default_rng(5)
     members = [member_scene(rng, *rng.uniform(-3000, 3000, 2), int(rng.integers(0, 4)),
-                            int(rng.integers(0, 5)), int(rng.integers(0, 2)), ties=k % 5 == 0)
+                            int(rng.integers(0, 5)), int(rng.integers(0, 2)),
+                            ties=TIES if k % 5 == 0 else 0)
                for k in range(60)]
     x, y, psi, circ, segs = flatten(members, rng)
     assert len(segs[0]) >= rangefinder._PREFILTER_MIN
@@ -329,6 +254,32 @@ def test_sense_batch_members_equal_one_member_calls():
         assert np.array_equal(raw[i], sector_features(m0, SENSOR, clip=False))
 
 
+def reference_reading(pooler, xo, yo, po, ships=None, circles=None, land=None):
+    """What the sensor sees, gathered independently from the world objects (the definition
+    the batched core's gather must meet): hull edges of the ships within range
+    (:meth:`TargetShips.segments`), land edges facing the own ship, every circle."""
+    a = b = np.zeros((0, 2))
+    v, t = np.zeros((0, 2)), np.zeros(0, np.intp)
+    if ships is not None and len(ships):
+        a, b, v, t = ships.segments(xo, yo, within=SENSOR.range)
+    if land is not None and len(land):
+        idx = land.edges_facing(xo, yo, land.edges_near(xo, yo, SENSOR.range))
+        a, b = np.concatenate([a, land.a[idx]]), np.concatenate([b, land.b[idx]])
+        v = np.concatenate([v, np.zeros((len(idx), 2))])
+        t = np.concatenate([t, np.full(len(idx), -1)])
+    circ = None
+    if circles is not None and len(circles):
+        circ = (circles.centers, circles.radii, np.zeros(len(circles), int))
+    segs = (a, b, v, t, np.zeros(len(a), int)) if len(a) else None
+    return sense_batch(SENSOR, pooler, [xo], [yo], [po], circ, segs).member(0)
+
+
+def assert_reading_equal(got, want):
+    assert_scan_equal(got.scan, want.scan)
+    assert np.array_equal(got.sector_distance, want.sector_distance)
+    assert np.array_equal(got.sector_velocity, want.sector_velocity)
+
+
 def test_sense_is_the_one_member_batch():
     ships = TargetShips([(300.0, 40.0), (-200.0, 500.0)], [2.0, -1.0], [4.0, 6.0],
                         [60.0, 120.0], [12.0, 20.0])
@@ -339,14 +290,51 @@ def test_sense_is_the_one_member_batch():
     pooler = make_pooler(SENSOR)
     for xo, yo, po in [(0.0, 0.0, 0.2), (100.0, -50.0, -2.0)]:
         got = sense(SENSOR, pooler, xo, yo, po, ships, circles, land)
-        a, b, v, t = ships.segments(xo, yo, within=SENSOR.range)
-        idx = land.edges_facing(xo, yo, land.edges_near(xo, yo, SENSOR.range))
-        segs = (np.concatenate([a, land.a[idx]]), np.concatenate([b, land.b[idx]]),
-                np.concatenate([v, np.zeros((len(idx), 2))]),
-                np.concatenate([t, np.full(len(idx), -1)]), np.zeros(len(a) + len(idx), int))
-        want = sense_batch(SENSOR, pooler, [xo], [yo], [po],
-                           (circles.centers, circles.radii, np.zeros(2, int)), segs).member(0)
-        assert_scan_equal(got.scan, want.scan)
-        assert np.array_equal(got.sector_distance, want.sector_distance)
-        assert np.array_equal(got.sector_velocity, want.sector_velocity)
+        assert_reading_equal(got, reference_reading(pooler, xo, yo, po, ships, circles, land))
         assert got.scan.moving.any() and got.scan.static.any()
+    assert_reading_equal(sense(SENSOR, pooler, 0.0, 0.0, 0.2),
+                         reference_reading(pooler, 0.0, 0.0, 0.2))
+
+
+def test_sensing_core_members_and_frozen_ships():
+    # A sensing-only BatchSim of 3 members (the replay's core): each member's reading equals
+    # the independent gather on its own scene; ships frozen at a recorded state sense with
+    # their recorded velocities (at_state ships have no constant velocity); the members sensed
+    # together equal the members read one by one; setting new ships, circles or land (or none)
+    # replaces the old ones.
+    from colav.sim.batch import BatchSim
+
+    pooler = make_pooler(SENSOR)
+    live = TargetShips([(300.0, 40.0), (-200.0, 500.0), (9000.0, 0.0)], [2.0, -1.0, 0.0],
+                       [4.0, 6.0, 1.0], [60.0, 120.0, 50.0], [12.0, 20.0, 10.0])
+    live.set_time(37.0)
+    recorded = TargetShips.at_state([(250.0, -60.0), (-100.0, 300.0)], [(3.0, -2.0), (0.0, 5.5)],
+                                    [0.4, 2.5], [80.0, 40.0], [15.0, 8.0])
+    circles = StaticCircles(np.array([[0.0, -400.0], [5000.0, 0.0]]), np.array([50.0, 80.0]))
+    land = StaticPolygons([[(700.0, -900.0), (900.0, -900.0), (900.0, 900.0),
+                            (700.0, 900.0)]])
+    scenes = [((0.0, 0.0, 0.2), live, circles, land), ((20.0, 10.0, -1.0), None, circles, None),
+              ((-30.0, 60.0, 2.9), recorded, None, land)]
+    sim = BatchSim.for_sensing(SENSOR, pooler, n=3)
+    for i, (pose, sh, ci, la) in enumerate(scenes):
+        sim.set_pose(i, *pose)
+        sim.set_ships(i, sh)
+        sim.set_circles(i, ci)
+        sim.set_land(i, la)
+    together = sim.sense(sim.all, *sim.X.take(sim.all, axis=1)[:3])[0]
+    for i, (pose, sh, ci, la) in enumerate(scenes):
+        want = reference_reading(pooler, *pose, sh, ci, la)
+        assert_reading_equal(sim.reading(i), want)
+        assert_reading_equal(together.member(i), want)
+    scan = sim.reading(2).scan
+    assert scan.moving.any() and scan.static.any()
+    assert {tuple(v) for v in scan.velocity[scan.moving]} == {(3.0, -2.0), (0.0, 5.5)}
+    # replace member 0's scene: fewer ships (the old ones must go), no circles, no land
+    sim.set_ships(0, recorded)
+    sim.set_circles(0, None)
+    sim.set_land(0, None)
+    assert_reading_equal(sim.reading(0), reference_reading(pooler, 0.0, 0.0, 0.2, recorded))
+    sim.set_ships(0, None)
+    assert_reading_equal(sim.reading(0), reference_reading(pooler, 0.0, 0.0, 0.2))
+    assert_reading_equal(sim.reading(2), reference_reading(pooler, -30.0, 60.0, 2.9, recorded,
+                                                           None, land))

@@ -9,11 +9,14 @@ different obstacle counts, interleaved member order, 36/180/360 rays) and on rea
 
 from __future__ import annotations
 
+import functools
 import math
 
+import _scenes
 import gymnasium as gym
 import numpy as np
 import pytest
+from _scenes import S_R, assert_scan_equal, flatten, hull
 
 import colav  # noqa: F401
 import colav.sensing.pipeline as pipeline
@@ -25,16 +28,9 @@ pytestmark = pytest.mark.skipif(not _kernels.POOL_ENABLED, reason="numba not ins
 needs_cast_kernel = pytest.mark.skipif(
     not _kernels.ENABLED, reason="numpy's cos/sin/arcsin/arctan2 are not libm's here")
 
-S_R = 1500.0
-FIELDS = ("distance", "velocity", "moving", "static", "target")
-
 
 def assert_same(a, b):
-    for f in FIELDS:
-        fa, fb = getattr(a, f), getattr(b, f)
-        assert fa.dtype == fb.dtype and fa.shape == fb.shape, f
-        assert np.array_equal(fa, fb), f
-        assert fa.tobytes() == fb.tobytes(), f     # signed zeros too
+    assert_scan_equal(a, b, signed_zeros=True)
 
 
 def both(*args):
@@ -43,84 +39,12 @@ def both(*args):
     return got
 
 
-def hull(cx, cy, heading, length, beam):
-    body = np.array([[length / 2, 0.0], [length / 4, beam / 2], [-length / 2, beam / 2],
-                     [-length / 2, -beam / 2], [length / 4, -beam / 2]])
-    c, s = math.cos(heading), math.sin(heading)
-    return np.stack([cx + c * body[:, 0] - s * body[:, 1], cy + s * body[:, 0] + c * body[:, 1]],
-                    1)
-
-
-def member_scene(rng, x, y, n_circles, n_ships, n_land, special=False):
-    """One member's obstacles: circles, hulls, land rings, exact duplicates (moving after
-    static and static after moving); with ``special`` also a circle around the own ship,
-    circles and an edge on the range boundary and degenerate edges."""
-    cc = np.stack([x + rng.uniform(-1800, 1800, n_circles),
-                   y + rng.uniform(-1800, 1800, n_circles)], 1).reshape(-1, 2)
-    cr = rng.uniform(0.0, 300.0, n_circles)
-    if special and n_circles >= 3:
-        cc[0], cr[0] = (x + 4.0, y - 3.0), 40.0                  # own ship inside
-        cc[1], cr[1] = (x + S_R + 50.0, y), 50.0                  # nearest point on S_r
-        cc[2], cr[2] = (x + S_R + 50.0 - 1e-9, y), 50.0           # and a hair inside
-    a, b, v, t = [np.zeros((0, 2))], [np.zeros((0, 2))], [np.zeros((0, 2))], [np.zeros(0)]
-    for k in range(n_ships):
-        r, brg = rng.uniform(5.0, 1700.0), rng.uniform(-math.pi, math.pi)
-        h = hull(x + r * math.cos(brg), y + r * math.sin(brg), rng.uniform(-4, 4),
-                 rng.uniform(10.0, 250.0), rng.uniform(3.0, 50.0))
-        a.append(h)
-        b.append(np.roll(h, -1, axis=0))
-        v.append(np.repeat(rng.normal(0.0, 5.0, (1, 2)), 5, axis=0))
-        t.append(np.full(5, k))
-    for _ in range(n_land):
-        r, brg, m = rng.uniform(150.0, 1700.0), rng.uniform(-math.pi, math.pi), rng.integers(3, 25)
-        ang = np.sort(rng.uniform(0.0, 2 * math.pi, m))
-        rad = rng.uniform(30.0, 500.0) * rng.uniform(0.5, 1.5, m)
-        ring = np.stack([x + r * math.cos(brg) + rad * np.cos(ang),
-                         y + r * math.sin(brg) + rad * np.sin(ang)], 1)
-        a.append(ring)
-        b.append(np.roll(ring, -1, axis=0))
-        v.append(np.zeros((m, 2)))
-        t.append(np.full(m, -1))
-    a, b, v, t = (np.concatenate(z) for z in (a, b, v, t))
-    order = rng.permutation(len(a))
-    a, b, v, t = a[order], b[order], v[order], t[order].astype(np.intp)
-    if len(a) >= 4:
-        k = min(6, len(a))
-        # duplicates: the same edges again as moving (other ids, velocities), then as static
-        a = np.concatenate([a, a[:k], a[:k]])
-        b = np.concatenate([b, b[:k], b[:k]])
-        v = np.concatenate([v, v[:k] + 1.0, np.zeros((k, 2))])
-        t = np.concatenate([t, t[:k] + 50, np.full(k, -1)])
-    if special:
-        # edge cases: a zero-length edge, an edge through the own ship, one from it, edges
-        # whose range test hypot(centre) - length / 2 is S_r and a hair below
-        e = np.array([[[x + 300.0, y + 10.0], [x + 300.0, y + 10.0]],
-                      [[x - 200.0, y - 50.0], [x + 400.0, y + 100.0]],
-                      [[x, y], [x + 80.0, y + 250.0]],
-                      [[x - 40.0, y + S_R + 40.0], [x + 40.0, y + S_R + 40.0]],
-                      [[x - 40.0, y - S_R - 40.0 + 1e-9], [x + 40.0, y - S_R - 40.0 + 1e-9]]])
-        a, b = np.concatenate([a, e[:, 0]]), np.concatenate([b, e[:, 1]])
-        v = np.concatenate([v, np.full((5, 2), 2.0)])
-        t = np.concatenate([t, [-1, 7, -1, 8, 9]])
-    return dict(x=x, y=y, psi=float(rng.uniform(-4, 4)), cc=cc, cr=cr, a=a, b=b, v=v, t=t)
-
-
-def flatten(members, rng=None):
-    """Flat obstacle arrays with member indices; with ``rng`` interleaved across members
-    (each member's relative order kept)."""
-    def interleave(counts):
-        owner = np.repeat(np.arange(len(counts)), counts)
-        if rng is not None:
-            owner = rng.permutation(owner)
-        return owner, np.argsort(np.argsort(owner, kind="stable"), kind="stable")
-
-    cm, cpos = interleave([len(s["cc"]) for s in members])
-    sm, spos = interleave([len(s["a"]) for s in members])
-    cat = lambda key: np.concatenate([s[key] for s in members])  # noqa: E731
-    circ = tuple(z[cpos] for z in (cat("cc"), cat("cr")))
-    segs = tuple(z[spos] for z in (cat("a"), cat("b"), cat("v"), cat("t")))
-    x, y, psi = (np.array([s[k] for s in members]) for k in ("x", "y", "psi"))
-    return x, y, psi, circ + (cm,), segs + (sm,)
+# One member's obstacles (tests/_scenes.py): circles (zero radius allowed), hulls, land rings,
+# edge by edge interleaved, exact duplicates (moving after static and static after moving);
+# with ``special`` also a circle around the own ship, circles and an edge on the range
+# boundary and degenerate edges.
+member_scene = functools.partial(_scenes.member_scene, min_radius=0.0, min_ship_range=5.0,
+                                 shuffle="edges", ties=6, static_ties=True)
 
 
 def members_of(seed, n=12):
