@@ -31,10 +31,53 @@ def traffic_line(scenario: str) -> str:
             "src/colav/data/files/PROVENANCE.md), replayed on open water.")
 
 
+IMAZU_CASES = 4
+"""Imazu cases in the demo report: the first four, Imazu's single-target cases."""
+
+
+def imazu_section(out: Path, policies: list[str], n_cases: int = IMAZU_CASES, seed: int = 0,
+                  cases=None) -> list[str]:
+    """The report's Imazu section: ``policies`` on the first ``n_cases`` Imazu cases (or on
+    ``cases``), one episode each in the source geometry, through ``colav benchmark``
+    (:func:`colav.evaluation.benchmark.run_benchmark`, files in ``out/imazu``)."""
+    from colav.evaluation.benchmark import run_benchmark
+
+    head = ["## Imazu cases", ""]
+    if cases is None:
+        from colav.suites import load_suite
+
+        try:
+            cases = load_suite("imazu")[:n_cases]
+        except (ImportError, ValueError) as exc:  # the suite's loader or data missing
+            return head + [f"_Skipped: the imazu suite cannot be loaded ({exc})._", ""]
+    suite = cases[0].suite if cases else "imazu"
+    res = run_benchmark(policies, {suite: tuple(cases)}, episodes=1, seed=seed, jobs=1,
+                        out=out / "imazu", exact=True, progress=False)
+    lines = head + [
+        f"The first {len(cases)} cases of Imazu's (1987) encounter set in their source "
+        "geometry, one episode each (`colav benchmark --suite imazu --exact`; the full suite "
+        "and its leaderboard: docs/benchmark.md). Minimum separation: hull to hull.", "",
+        "| case | expected | policy | outcome | min separation [m] | COLREG score | "
+        "compliant |", "|---|---|---|---|---|---|---|"]
+    for c in res.cases:
+        end = ("collision" if c["collision"] else "goal" if c["success"]
+               else "time limit" if c["timeout"] else "ended")
+        sep, score = c["min_separation_mean"], c["mean_score"]
+        lines.append(f"| {c['case']} | {c['expected_manoeuvre']} | {c['policy']} | {end} | "
+                     f"{'–' if sep is None else f'{sep:.0f}'} | "
+                     f"{'–' if score is None else f'{score:.2f}'} | "
+                     f"{'yes' if c['compliance'] else 'no'} |")
+    lines.append("")
+    for f in res.files["figures"]:
+        lines += [f"![Imazu cases]({Path(f).relative_to(out).as_posix()})", ""]
+    return lines
+
+
 def run_demo(out_dir="colav-demo", episodes: int = 10, real_scenario: str = "trondheim",
              real_episodes: int = 3, agents: list[str] | None = None, seed: int = 0,
-             baseline: bool = True) -> Path:
-    """Run the demo and return the path of ``report.md``."""
+             baseline: bool = True, imazu_cases: int = IMAZU_CASES) -> Path:
+    """Run the demo and return the path of ``report.md`` (``imazu_cases``: how many Imazu
+    cases its Imazu section runs, 0 for none)."""
     from colav.evaluation.colreg_harness import markdown_table, run_colreg_tests
     from colav.evaluation.evaluate import evaluate
     from colav.plotting.training_curves import write_training_figures
@@ -48,10 +91,13 @@ def run_demo(out_dir="colav-demo", episodes: int = 10, real_scenario: str = "tro
     real_policies = list(agents) + (["los-path"] if baseline else [])
     if not agents:
         _say("note: this colav build ships no trained agents; running the LOS baseline only")
-    n_stages = len(colreg_policies) + len(real_policies) + len(agents)
+    imazu_policies = (list(agents[:1]) + (["hold_course"] if baseline else [])
+                      if imazu_cases > 0 else [])
+    n_stages = (len(colreg_policies) + len(real_policies) + len(agents)
+                + (1 if imazu_policies else 0))
     stage = 0
     t0 = time.perf_counter()
-    lines = [f"# colav demo report", "",
+    lines = ["# colav demo report", "",
              f"Generated {time.strftime('%Y-%m-%d %H:%M:%S')} by `colav demo` "
              f"({episodes} episodes per COLREG scenario, {real_episodes} in "
              f"{real_scenario}, seeds from {seed}). Deterministic policies.", ""]
@@ -92,6 +138,12 @@ def run_demo(out_dir="colav-demo", episodes: int = 10, real_scenario: str = "tro
         if fig.exists():
             lines += [f"![{pol} COLREG encounters]({fig.relative_to(out)})", ""]
 
+    if imazu_policies:
+        stage += 1
+        _say(f"[{stage}/{n_stages}] Imazu cases, {', '.join(imazu_policies)}: "
+             f"{imazu_cases} cases x 1 episode")
+        lines += imazu_section(out, imazu_policies, n_cases=imazu_cases, seed=seed)
+
     lines += [f"## Real-world scenario: {real_scenario}", "", traffic_line(real_scenario), "",
               "| policy | episodes | success | collision | grounding | mean progress |",
               "|---|---|---|---|---|---|"]
@@ -126,7 +178,7 @@ def run_demo(out_dir="colav-demo", episodes: int = 10, real_scenario: str = "tro
 def main_cli(args) -> int:
     report = run_demo(args.out, episodes=100 if args.full else args.episodes,
                       real_scenario=args.scenario, real_episodes=args.real_episodes,
-                      seed=args.seed)
+                      seed=args.seed, imazu_cases=args.imazu_cases)
     _say(f"report written to {report}")
     return 0
 

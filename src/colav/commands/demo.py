@@ -21,7 +21,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "demo", help="run the shipped agents through the COLREG suite and a real-world "
                      "scenario and write a report (the main command; no arguments needed)",
         description="Runs both shipped agents (and the LOS baseline) through the COLREG "
-                    "encounter suite and one real-world scenario, and writes a self-contained "
+                    "encounter suite, the first Imazu cases and one real-world scenario, and "
+                    "writes a self-contained "
                     "Markdown report with tables, trajectory figures and training curves.",
         formatter_class=argparse.ArgumentDefaultsHelpFormatter)
     p.add_argument("--out", default="colav-demo", help="output directory for the report")
@@ -30,5 +31,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--scenario", default="trondheim", choices=DEMO_SCENARIOS,
                    help="real-world scenario")
     p.add_argument("--real-episodes", type=int, default=3, help="episodes in that scenario")
+    p.add_argument("--imazu-cases", type=int, default=4,
+                   help="Imazu cases in the report's Imazu section (0: none)")
     p.add_argument("--seed", type=int, default=0, help="seed of the first episode")
     p.set_defaults(func=_run)
