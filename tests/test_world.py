@@ -10,9 +10,10 @@ import shapely
 
 from colav.dynamics.cybership2 import VesselState
 from colav.envs.colav_env import ColavEnv
+from colav.sim.batch import _circle_hull_overlap
 from colav.world.obstacles import StaticCircles, StaticPolygons, TargetShips
 from colav.world.path import Path
-from colav.world.world import World, _circle_polygon_overlap
+from colav.world.world import World
 
 
 def make_world(**kw):
@@ -65,10 +66,12 @@ def test_bad_track_and_bad_polygon_raise():
 
 
 def test_circle_polygon_overlap_cases():
-    square = np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [0.0, 10.0]])
-    centers = np.array([[5.0, 5.0], [15.0, 5.0], [14.9, 5.0], [20.0, 20.0], [13.0, 13.9], [13.0, 14.1]])
+    # the core's test takes 5-vertex hulls: a square with a vertex mid-edge
+    square = np.array([[0.0, 0.0], [10.0, 0.0], [10.0, 10.0], [5.0, 10.0], [0.0, 10.0]])
+    centers = np.array([[5.0, 5.0], [15.0, 5.0], [14.9, 5.0], [20.0, 20.0], [13.0, 13.9],
+                        [13.0, 14.1]])
     radii = np.array([1.0, 5.0, 4.8, 1.0, 5.0, 5.0])
-    got = _circle_polygon_overlap(centers, radii, square)
+    got = _circle_hull_overlap(centers, radii, np.repeat(square[None], len(centers), axis=0))
     expected = [shapely.Point(c).buffer(r, 256).intersects(shapely.Polygon(square))
                 for c, r in zip(centers, radii)]
     assert got.tolist() == expected == [True, True, False, False, True, False]

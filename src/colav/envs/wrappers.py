@@ -22,6 +22,7 @@ from __future__ import annotations
 import math
 
 import gymnasium as gym
+import numpy as np
 
 from colav.episode_stats import sample_statistics
 from colav.rewards.base import TERM_NAMES
@@ -41,11 +42,18 @@ class EpisodeStats(gym.Wrapper):
     reached_goal as 0 / 1, ``min_obstacle_distance`` -1 when there is no obstacle.
     """
 
+    _ROW0 = np.zeros(1, np.intp)
+
+    def _distance(self) -> float:
+        """The env's own obstacle distance of its member 0 (the core's measure, as the vector
+        env and the records use)."""
+        return float(self.env.unwrapped.sim.min_obstacle_distance(self._ROW0)[0])
+
     def reset(self, **kwargs):
         obs, info = self.env.reset(**kwargs)
         self._cte, self._progress = [info["cross_track_error"]], [info["progress"]]
         self._rewards = []
-        self._dist = [self.env.unwrapped.world.min_obstacle_distance()]
+        self._dist = [self._distance()]
         self._terms = {k: [] for k in TERM_NAMES}
         return obs, info
 
@@ -54,7 +62,7 @@ class EpisodeStats(gym.Wrapper):
         self._cte.append(info["cross_track_error"])
         self._progress.append(info["progress"])
         self._rewards.append(r)
-        self._dist.append(self.env.unwrapped.world.min_obstacle_distance())
+        self._dist.append(self._distance())
         terms = info["reward_terms"]
         for k in TERM_NAMES:
             self._terms[k].append(terms[k])

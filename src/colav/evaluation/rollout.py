@@ -36,7 +36,8 @@ def record_episode(env, policy, seed: int, max_steps: int | None = None,
         [info["progress"]]
     ship_pos, ship_vel, ship_head = [world.ships.position.copy()], \
         [world.ships.velocity.copy()], [world.ships.heading.copy()]
-    obstacle_dist = [world.min_obstacle_distance()]
+    row0 = np.zeros(1, np.intp)  # the env's own distance measure (BatchSim), member 0
+    obstacle_dist = [float(base.sim.min_obstacle_distance(row0)[0])]
     observations = [np.array(obs, np.float32, copy=True)]
     actions, rewards, terms = [], [], {}
     term = trunc = False
@@ -56,7 +57,7 @@ def record_episode(env, policy, seed: int, max_steps: int | None = None,
         ship_pos.append(world.ships.position.copy())
         ship_vel.append(world.ships.velocity.copy())
         ship_head.append(world.ships.heading.copy())
-        obstacle_dist.append(world.min_obstacle_distance())
+        obstacle_dist.append(float(base.sim.min_obstacle_distance(row0)[0]))
         observations.append(np.array(obs, np.float32, copy=True))
         if max_steps is not None and steps >= max_steps:
             trunc = True

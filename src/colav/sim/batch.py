@@ -47,7 +47,6 @@ from colav.rewards.base import BatchTransition, Transition
 from colav.sensing.pipeline import make_pooler, sector_features_batch, sense_batch
 from colav.sensing.rangefinder import ray_angles
 from colav.world.obstacles import StaticCircles, TargetShips
-from colav.world.world import _point_segment_distance
 
 _NEXT = np.array([1, 2, 3, 4, 0])
 """Successor of each of the 5 hull vertices (colav.geometry.ship_outline)."""
@@ -355,23 +354,7 @@ class BatchSim:
         else:
             valid = None
         sensing, circles, ship_cand = self.sense(m, x, y, psi)
-        # collision
-        hull = self._hulls(m, X)
-        collision = np.zeros(len(m), bool)
-        if circles is not None:
-            cc, cr, cm = circles
-            d = np.hypot(cc[:, 0] - x[cm], cc[:, 1] - y[cm])
-            cand = np.flatnonzero(d < cr + self.hull_radius[m][cm])
-            if cand.size:
-                hit = _circle_hull_overlap(cc[cand], cr[cand], hull[cm[cand]])
-                collision[cm[cand][hit]] = True
-        if ship_cand is not None and len(ship_cand):
-            mi, si = ship_cand[:, 0], ship_cand[:, 1]
-            hit = shapely.intersects(shapely.polygons(hull[mi]),
-                                     shapely.polygons(self.verts[m[mi], si]))
-            collision[mi[hit]] = True
-        if self.has_land[m].any():
-            self._land_collision(m, x, y, hull, collision)
+        collision = self.collide(m, X, circles, ship_cand)
         # reward and observation
         st = X.T
         ship_off = np.concatenate([[0], np.cumsum(self.nships[m])])
@@ -464,6 +447,58 @@ class BatchSim:
         m = np.array([i], np.intp)
         X = self.X.take(m, axis=1)
         return self.sense(m, X[0], X[1], X[2])[0].member(0)
+
+    def collide(self, m: np.ndarray, X: np.ndarray, circles, ship_cand) -> np.ndarray:
+        """Whether each member of ``m`` (own states ``X`` ``(6, len(m))``) has its hull on an
+        obstacle: exact hull tests on the candidates of :meth:`sense` (``circles`` and
+        ``ship_cand`` are its outputs; land through :meth:`_land_collision`, which needs the
+        edge cache that :meth:`sense` keeps). The one collision test of the env, the vector env
+        and :meth:`colav.world.world.World.collision`."""
+        x, y = X[0], X[1]
+        hull = self._hulls(m, X)
+        collision = np.zeros(len(m), bool)
+        if circles is not None:
+            cc, cr, cm = circles
+            d = np.hypot(cc[:, 0] - x[cm], cc[:, 1] - y[cm])
+            cand = np.flatnonzero(d < cr + self.hull_radius[m][cm])
+            if cand.size:
+                hit = _circle_hull_overlap(cc[cand], cr[cand], hull[cm[cand]])
+                collision[cm[cand][hit]] = True
+        if ship_cand is not None and len(ship_cand):
+            mi, si = ship_cand[:, 0], ship_cand[:, 1]
+            hit = shapely.intersects(shapely.polygons(hull[mi]),
+                                     shapely.polygons(self.verts[m[mi], si]))
+            collision[mi[hit]] = True
+        if self.has_land[m].any():
+            self._land_collision(m, x, y, hull, collision)
+        return collision
+
+    @classmethod
+    def of_world(cls, world, sensor=None) -> BatchSim:
+        """A sensing-only one-member core holding ``world`` as it is now (own pose and hull,
+        circles, land, target ships frozen at their current state): what
+        :meth:`~colav.world.world.World.collision` and
+        :meth:`~colav.world.world.World.min_obstacle_distance` evaluate."""
+        from colav.sensing.rangefinder import SensorConfig
+
+        sim = cls.for_sensing(sensor or SensorConfig())
+        o = world.own
+        sim.set_pose(0, o.x, o.y, o.psi)
+        sim.outline[0] = ship_outline(world.hull_length, world.hull_beam)
+        sim.hull_radius[0] = float(np.max(np.hypot(sim.outline[0, :, 0], sim.outline[0, :, 1])))
+        sim.hull_length[0] = world.hull_length
+        sim.set_circles(0, world.circles)
+        sim.set_land(0, world.polygons)
+        sim.set_ships(0, world.ships if len(world.ships) else None)
+        return sim
+
+    def collision_now(self, i: int = 0) -> bool:
+        """Whether member ``i``'s hull is on an obstacle at its current pose (:meth:`collide`
+        after :meth:`sense`)."""
+        m = np.array([i], np.intp)
+        X = self.X.take(m, axis=1)
+        _, circles, ship_cand = self.sense(m, X[0], X[1], X[2])
+        return bool(self.collide(m, X, circles, ship_cand)[0])
 
     def min_obstacle_distance(self, rows) -> np.ndarray:
         """Distance [m] from each member's own-ship centre to the nearest obstacle boundary
@@ -717,3 +752,11 @@ def _merge_nav(navs, k: int) -> NavArrays:
 
 def _nav_row(nav: NavArrays, j: int) -> NavFeatures:
     return NavFeatures(*(float(getattr(nav, f)[j]) for f in NavArrays.__slots__))
+
+
+def _point_segment_distance(x, y, a, b):
+    ex, ey = b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]
+    px, py = x - a[:, 0], y - a[:, 1]
+    den = np.maximum(ex * ex + ey * ey, 1e-12)
+    w = np.clip((px * ex + py * ey) / den, 0.0, 1.0)
+    return np.hypot(px - w * ex, py - w * ey)
