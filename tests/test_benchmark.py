@@ -170,6 +170,35 @@ def test_grounding_row():
     assert 793.7 <= row["sailed_distance"] <= 803.7
 
 
+def test_min_separation_hand_worked_and_against_every_sample():
+    import numpy as np
+
+    from colav.colregs.cpa import hull_clearance
+    from colav.evaluation.batch_rollout import record_episodes
+    from colav.plotting.trajectories import track_record
+
+    # Reciprocal courses 120 m apart: side by side the hulls (beams L/6: 2 m and 10 m) are
+    # 120 - 1 - 5 = 114 m apart.
+    t = np.arange(0.0, 101.0)
+    own = np.column_stack([10.0 * t, 0.0 * t, 0.0 * t, 10.0 + 0.0 * t])
+    tgt = np.column_stack([1000.0 - 10.0 * t, 120.0 + 0.0 * t, np.pi + 0.0 * t, 10.0 + 0.0 * t])
+    rec = track_record(t, own, tgt, own_length=12.0, target_length=60.0)
+    assert bm.min_separation(rec) == pytest.approx(114.0, abs=1e-9)
+    # the culled computation equals the clearance at every sample (a crossing and a close
+    # overtaking pass, two headings)
+    cross = case_from_dict({"suite": "test", "id": "x", "source": "hand-made", "targets": [
+        {"course": 270.0, "speed_ratio": 0.8, "meet_time": 1.0, "cpa_offset": 150.0},
+        {"course": 180.0, "speed_ratio": 0.5, "meet_time": 1.4, "cpa_offset": -80.0}]})
+    for h in (0.0, 33.0):
+        for rec in record_episodes(case_env_kwargs(cross, h), "hold_course", [0]):
+            full = min(float(np.min(hull_clearance(
+                rec.own[:, :2], rec.own[:, 2], 12.55, 2.9, rec.ship_pos[:, j],
+                rec.ship_heading[:, j], rec.ship_length[j], rec.ship_beam[j])))
+                for j in range(2))
+            assert 0.0 < full < 300.0
+            assert bm.min_separation(rec) == full
+
+
 def test_heading_spread_with_two_headings(serial):
     summary = serial.summary
     for s in summary:

@@ -137,21 +137,33 @@ def wilson_interval(k: int, n: int, z: float = Z95) -> tuple[float, float]:
 def min_separation(rec) -> float:
     """Smallest hull-to-hull clearance [m] between the own ship and any target ship over the
     episode (0 at contact, inf without targets); samples where a ship has no position (a track
-    not begun) are left out."""
+    not begun) are left out.
+
+    Exact, but the hull polygons are built only at the samples that can hold the minimum: each
+    hull lies within its half-diagonal of its centre and contains it, so a sample's clearance
+    is at least its centre distance minus both half-diagonals and at most its centre distance;
+    samples whose lower bound exceeds the smallest centre distance are skipped."""
     from colav.colregs.cpa import hull_clearance
 
     pos = np.asarray(rec.ship_pos, float)
     if not pos.shape[1]:
         return math.inf
     own = np.asarray(rec.own, float)
+    head = np.asarray(rec.ship_heading, float)
     L0 = float(rec.meta.get("own_length", OWN_LENGTH))
     B0 = float(rec.meta.get("own_beam", 2.9))
+    d = np.hypot(pos[..., 0] - own[:, None, 0], pos[..., 1] - own[:, None, 1])
+    ok = np.isfinite(d) & np.isfinite(head)
+    if not ok.any():
+        return math.inf
+    reach = 0.5 * math.hypot(L0, B0) + 0.5 * np.hypot(np.asarray(rec.ship_length, float),
+                                                      np.asarray(rec.ship_beam, float))
+    upper = float(np.min(d[ok]))
     best = math.inf
     for j in range(pos.shape[1]):
-        ok = np.isfinite(pos[:, j]).all(axis=1) & np.isfinite(rec.ship_heading[:, j])
-        if ok.any():
-            c = hull_clearance(own[ok, :2], own[ok, 2], L0, B0, pos[ok, j],
-                               np.asarray(rec.ship_heading, float)[ok, j],
+        k = ok[:, j] & (d[:, j] - reach[j] <= upper + 1e-9)
+        if k.any():
+            c = hull_clearance(own[k, :2], own[k, 2], L0, B0, pos[k, j], head[k, j],
                                float(rec.ship_length[j]), float(rec.ship_beam[j]))
             best = min(best, float(np.min(c)))
     return best
