@@ -52,15 +52,6 @@ TABLE = {
     22: [(0.0, 0.300, 0, 0.7), (67.5, 0.765, 315, 1.0), (45.0, 1.414, 270, 1.0)],
 }
 
-# TurnAndReturn (starboard_early) manoeuvres once: it turns for the first ship within 1450 m
-# and returns to its path once that range has opened 50 m; it never reacts to a later ship.
-# In these cases the first ship sensed is a fine-angle port crosser (010/015 deg) whose range
-# opens within ~25 s of the turn, so the policy is back on its path when the others arrive.
-ONE_SHOT = ("starboard_early reacts once, to the first ship within 1450 m, and returns when "
-            "that range opens (TurnAndReturn); here that is a fine-angle port crosser and the "
-            "policy never reacts to the ships that follow")
-STARBOARD_FAILS = {"imazu-10", "imazu-13", "imazu-17"}
-
 DEFAULT_HOLD = {"imazu-01", "imazu-03", "imazu-04", "imazu-06", "imazu-10", "imazu-16",
                 "imazu-19"}
 DEFAULT_STARBOARD = {"imazu-01", "imazu-02", "imazu-06", "imazu-09", "imazu-16", "imazu-18"}
@@ -99,7 +90,17 @@ def _run(suite, case_id, policy, heading=0.0):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         verdicts = judge_episode(rec, warn=False)
+    _run.last = rec
     return rec.meta["outcome"], verdicts
+
+
+def _first_turn(rec, threshold: float = 5.0) -> float:
+    """Signed heading change [deg] (+ starboard) when the own ship first turns more than
+    ``threshold`` degrees from its start heading (0 if it never does)."""
+    h = np.degrees(np.unwrap(rec.own[:, 2]))
+    dev = h - h[0]
+    k = np.flatnonzero(np.abs(dev) > threshold)
+    return float(dev[k[0]]) if k.size else 0.0
 
 
 # -- the canonical suite ----------------------------------------------------------------------
@@ -186,8 +187,7 @@ _STARBOARD_IDS = [c for c in IDS if _case("imazu", c).expected_manoeuvre
                   in ("starboard", "starboard-or-slow")]
 
 
-@pytest.mark.parametrize("case_id", _params(_STARBOARD_IDS, DEFAULT_STARBOARD,
-                                            STARBOARD_FAILS, ONE_SHOT))
+@pytest.mark.parametrize("case_id", _params(_STARBOARD_IDS, DEFAULT_STARBOARD))
 def test_starboard_early_behaves_as_expected(case_id):
     """Where the expected line says starboard (or starboard-or-slow): no collision, the
     first reaction is a starboard alteration, head-on ships pass port to port and the
@@ -195,14 +195,13 @@ def test_starboard_early_behaves_as_expected(case_id):
     outcome, verdicts = _run("imazu", case_id, "starboard_early")
     case = _case("imazu", case_id)
     assert not outcome["collision"]
-    acted = [v for v in verdicts if v.manoeuvred]
-    assert acted
-    first = min(acted, key=lambda v: v.action_time)
-    assert first.course_change_direction == "starboard"
+    assert any(v.manoeuvred for v in verdicts)
+    assert _first_turn(_run.last) > 0.0  # the own ship's first alteration is to starboard
     for v, t in zip(verdicts, case.targets):
         if t.role in (enc.HEAD_ON, enc.CROSSING_GIVE_WAY):
-            assert v.passing_side == "port", (t, v.passing_side)
-            assert v.crossed != "ahead"
+            assert v.passing_side == "port", (t, v.passing_side)  # rules 14, 15
+        if t.role == enc.CROSSING_GIVE_WAY:
+            assert v.crossed != "ahead"  # rule 15: do not cross ahead of it
 
 
 @pytest.mark.parametrize("case_id", _params(IDS, DEFAULT_HEADING))

@@ -74,27 +74,41 @@ class TurnAndReturn:
         """Start a new episode; ``env`` (any wrapper of a ColavEnv) gives the target ranges."""
         self.phase = "path"
         self.d_min = math.inf
+        self._d_min = np.zeros(0)     # per ship: smallest range since it came within trigger
+        self._engaged = np.zeros(0, bool)
         self._base = None if env is None else env.unwrapped
 
-    def sensed_distance(self, obs) -> float:
-        """Centre range [m] to the nearest target ship (``inf`` if none is known)."""
+    def sensed_distances(self, obs) -> np.ndarray:
+        """Centre range [m] to every target ship (from the env's world), or without an env the
+        one nearest range the sector closeness gives (``inf`` if nothing is sensed)."""
         if self._base is not None:
             w = self._base.world
             if w is None or not len(w.ships):
-                return math.inf
+                return np.zeros(0)
             d = w.ships.position - np.array([w.own.x, w.own.y])
-            return float(np.min(np.hypot(d[:, 0], d[:, 1])))
+            return np.hypot(d[:, 0], d[:, 1])
         c = float(np.max(np.asarray(obs)[6:-1:3]))
-        return self.sensor_range * (1.0 - c) if c > 0.0 else math.inf
+        return np.array([self.sensor_range * (1.0 - c) if c > 0.0 else math.inf])
+
+    def sensed_distance(self, obs) -> float:
+        """Centre range [m] to the nearest target ship (``inf`` if none is known)."""
+        d = self.sensed_distances(obs)
+        return float(np.min(d)) if len(d) else math.inf
 
     def act(self, obs) -> np.ndarray:
-        d = self.sensed_distance(obs)
-        if self.phase == "path" and d <= self.trigger and self.manoeuvres:
-            self.phase = "avoid"
-        if self.phase == "avoid":
-            self.d_min = min(self.d_min, d)
-            if d > self.d_min + self.open_margin:
-                self.phase = "return"
+        d = self.sensed_distances(obs)
+        if len(d) != len(self._engaged):
+            self._d_min, self._engaged = np.full(len(d), math.inf), np.zeros(len(d), bool)
+        near = d <= self.trigger
+        new = near & ~self._engaged        # a ship comes within the trigger range
+        self._engaged |= near
+        self._d_min = np.where(self._engaged, np.minimum(self._d_min, d), self._d_min)
+        self.d_min = float(np.min(self._d_min)) if len(d) else math.inf
+        if self.manoeuvres and self.phase != "avoid" and new.any():
+            self.phase = "avoid"           # the first ship, or a later one of a multi-ship scene
+        elif self.phase == "avoid" and np.all(~self._engaged
+                                              | (d > self._d_min + self.open_margin)):
+            self.phase = "return"          # every ship met has passed its closest point
         if self.phase == "avoid":
             err = float(obs[5]) * math.pi + self.turn
             thrust = self.avoid_thrust
