@@ -319,6 +319,13 @@ def _run_unit_args(args) -> tuple:
     return _run_unit(*args)
 
 
+def _worker_init() -> None:
+    """Workers ignore Ctrl-C: the main process stops them (the finished units are saved)."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 def case_variation(case, exact: bool, suite: str | None = None) -> dict:
     """The variation options of ``case`` run in ``suite`` (default its own;
     :func:`colav.suites.case_env_kwargs`): geometric cases :data:`GEOMETRIC_VARIATION` (none
@@ -793,7 +800,8 @@ def run_benchmark(policies, suites, episodes: int = 20, seed: int = 0, jobs: int
         if jobs > 1 and len(todo) > 1:
             import multiprocessing as mp
 
-            with mp.get_context("spawn").Pool(min(int(jobs), len(todo))) as pool:
+            with mp.get_context("spawn").Pool(min(int(jobs), len(todo)),
+                                              initializer=_worker_init) as pool:
                 for res in pool.imap_unordered(_run_unit_args, [(u, preset) for u in todo]):
                     finish(res)
         else:
