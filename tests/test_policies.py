@@ -313,3 +313,43 @@ def test_resolving_named_policies_does_not_import_torch():
             "bad = [m for m in ('torch', 'stable_baselines3') if m in sys.modules]\n"
             "assert not bad, bad\n")
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_thrust_for_speed_is_the_steady_state():
+    """The surge command from VesselModel.thrust_for_speed holds that speed in straight motion
+    (and is 1 at the full-thrust speed)."""
+    from colav.dynamics.cybership2 import VesselConfig, VesselModel
+
+    model = VesselModel(VesselConfig())
+    assert model.thrust_for_speed(model.top_speed) == pytest.approx(1.0, abs=1e-9)
+    for u in (2.0, 5.0, 7.5):
+        a0 = model.thrust_for_speed(u)
+        assert 0.0 < a0 < 1.0
+        st = (0.0, 0.0, 0.0, u, 0.0, 0.0)
+        for _ in range(300):
+            st = model.step_arrays(st, a0, 0.0, 1.0)
+        assert float(st[3]) == pytest.approx(u, abs=1e-9)
+        assert float(st[0]) == pytest.approx(300.0 * u, rel=1e-9)
+
+
+@pytest.mark.parametrize("u0, expect", [(5.0, 5.0), (7.5, 7.5), (10.0, None), (0.0, None)])
+def test_hold_course_keeps_its_start_speed(u0, expect):
+    """No action keeps course and speed: hold_course holds a start speed below full thrust; from
+    full speed, or from rest, it sails at full thrust as before."""
+    from colav.suites import case_from_dict, make_case_env
+
+    case = case_from_dict({"suite": "t", "id": "empty", "source": "test",
+                           "own": {"speed": u0 if u0 > 0 else None}, "targets": []})
+    env = make_case_env(case)
+    obs, _ = env.reset(seed=0)
+    if u0 == 0.0:  # from rest: the env's world starts at rest
+        env.unwrapped.world.own = env.unwrapped.world.own._replace(u=0.0)
+    pol = resolve("hold_course")[0]
+    pol.reset(env)
+    for _ in range(120):
+        obs, *_ = env.step(pol.act(obs))
+    u = env.unwrapped.world.own.u
+    if expect is None:
+        assert u == pytest.approx(env.unwrapped.model.top_speed, abs=0.05)
+    else:
+        assert u == pytest.approx(expect, abs=1e-6)

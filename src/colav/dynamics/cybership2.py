@@ -300,6 +300,13 @@ class VesselModel:
         u_inf = thrust / (-c.X_u) * self.config.length_scale
         return u_inf + (u0 - u_inf) * math.exp(-t / self.surge_time_constant)
 
+    def thrust_for_speed(self, speed: float) -> float:
+        """Surge command ``a0`` in [0, 1] that holds the steady straight speed ``speed`` [m/s]
+        (``d11(u) u = X_max a0`` at model scale; 1 at or above :attr:`top_speed`)."""
+        c = self.coefficients
+        u = max(float(speed), 0.0) / self.config.length_scale
+        return min((-c.X_u - c.X_uu * u - c.X_uuu * u * u) * u / self.config.thrust_max, 1.0)
+
     @property
     def top_speed(self) -> float:
         """Steady surge speed at full thrust in straight motion [m/s] (root of d11(u) u = X_max)."""

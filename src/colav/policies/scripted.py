@@ -35,6 +35,12 @@ import numpy as np
 
 from colav.sensing.rangefinder import SENSOR_RANGE
 
+MIN_HELD_SPEED = 1.0
+"""Start speeds [m/s] below this count as a start from rest: the policy then sails at
+``thrust`` rather than holding them."""
+SPEED_GAIN = 0.5
+"""Surge command per m/s of speed error while holding the start speed [1/(m/s)]."""
+
 
 class TurnAndReturn:
     """Follow the path, turn ``turn_deg`` when a target is within ``trigger`` m, then return.
@@ -55,19 +61,27 @@ class TurnAndReturn:
         Display name (default from the turn and trigger).
     avoid_thrust
         Surge command during the avoid phase (default ``thrust``).
+    hold_speed
+        Keep the speed the own ship starts with ("no action" keeps course and speed, rule 17):
+        when an episode starts between :data:`MIN_HELD_SPEED` and just below the full-thrust
+        speed, the surge command holds that speed (steady-state thrust plus a proportional
+        term) instead of ``thrust``; from rest or at full speed it is ``thrust`` (so the
+        thesis encounters, which start at full speed, are unchanged). Needs the env.
     """
 
     batched = False
 
     def __init__(self, turn_deg: float = 35.0, trigger: float = 1450.0, open_margin: float = 50.0,
                  gain: float = 3.0, thrust: float = 1.0, sensor_range: float = SENSOR_RANGE,
-                 name: str | None = None, avoid_thrust: float | None = None):
+                 name: str | None = None, avoid_thrust: float | None = None,
+                 hold_speed: bool = True):
         self.turn = math.radians(turn_deg)
         self.avoid_thrust = float(thrust if avoid_thrust is None else avoid_thrust)
         self.manoeuvres = self.turn != 0.0 or self.avoid_thrust != float(thrust)
         self.trigger, self.open_margin = float(trigger), float(open_margin)
         self.gain, self.thrust, self.sensor_range = float(gain), float(thrust), float(sensor_range)
         self.name = name or f"turn{turn_deg:+g}@{trigger:g}m"
+        self.hold_speed = bool(hold_speed)
         self.reset()
 
     def reset(self, env: Any = None) -> None:
@@ -77,6 +91,15 @@ class TurnAndReturn:
         self._d_min = np.zeros(0)     # per ship: smallest range since it came within trigger
         self._engaged = np.zeros(0, bool)
         self._base = None if env is None else env.unwrapped
+        self._speed_ref = None  # (speed [m/s], steady surge command, u_max) when holding
+        if self.hold_speed and self._base is not None and self._base.world is not None:
+            from colav.dynamics.cybership2 import VesselModel
+
+            cfg = self._base.config
+            model = VesselModel(cfg.vessel)
+            u0 = float(self._base.world.own.u)
+            if MIN_HELD_SPEED <= u0 < model.top_speed - 1e-6:
+                self._speed_ref = (u0, model.thrust_for_speed(u0), float(cfg.u_max))
 
     def sensed_distances(self, obs) -> np.ndarray:
         """Centre range [m] to every target ship (from the env's world), or without an env the
@@ -115,6 +138,9 @@ class TurnAndReturn:
         else:
             err = float(obs[4]) * math.pi
             thrust = self.thrust
+        if self._speed_ref is not None and thrust == self.thrust:
+            u_ref, a_ref, u_max = self._speed_ref
+            thrust = min(max(a_ref + SPEED_GAIN * (u_ref - float(obs[0]) * u_max), 0.0), 1.0)
         return np.array([thrust, min(max(self.gain * err, -1.0), 1.0)], np.float32)
 
     __call__ = act
