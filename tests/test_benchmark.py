@@ -155,6 +155,16 @@ def test_hold_course_collides_in_the_imazu_head_on_case(serial):
     assert "## Per case: imazu" in board and "| imazu-01 | starboard | hold_course | 4 |" in board
 
 
+def test_leaderboard_percentages():
+    row = {"collision": 0.0, "collision_ci": list(bm.wilson_interval(0, 1100)),
+           "success": 1.0, "success_ci": list(bm.wilson_interval(1100, 1100)),
+           "timeout": 0.35, "timeout_ci": [0.2, 0.5]}
+    # 0/1100: upper bound 3.8415 / (1100 + 3.8415) = 0.35 %
+    assert bm._pct(row, "collision") == "0 % (0–0.3)"
+    assert bm._pct(row, "success") == "100 % (99.7–100)"
+    assert bm._pct(row, "timeout") == "35 % (20–50)"
+
+
 def test_grounding_row():
     from colav.evaluation.batch_rollout import record_episodes
 

@@ -514,12 +514,19 @@ def summarise(rows: list[dict], policies, suites, per_case: bool = False) -> lis
 
 
 # -- the leaderboard ---------------------------------------------------------------------------
+def _pc(x: float) -> str:
+    """A share in percent: whole numbers, one decimal where that would round to 0 or 100
+    without being it (the bounds of 0/1100 are 0 and 0.3 %)."""
+    v = 100.0 * x
+    return f"{v:.1f}" if 0.0 < v < 0.5 or 99.5 <= v < 100.0 else f"{v:.0f}"
+
+
 def _pct(row: dict, name: str) -> str:
     v, ci = row.get(name), row.get(f"{name}_ci") or [None, None]
     if v is None:
         return "–"
     lo, hi = ci
-    return f"{100 * v:.0f} % ({100 * lo:.0f}–{100 * hi:.0f})"
+    return f"{_pc(v)} % ({_pc(lo)}–{_pc(hi)})"
 
 
 def _f(v, fmt: str = ".2f", unit: str = "") -> str:
