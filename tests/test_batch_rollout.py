@@ -43,7 +43,7 @@ def _equal(a, b):
     assert a.meta == b.meta
 
 
-@pytest.mark.parametrize("policy", ["hold_course", "starboard_early", "los"])
+@pytest.mark.parametrize("policy", ["hold_course", "starboard_early", "los", "los-path"])
 def test_batched_records_equal_single_env(policy):
     kw = case_env_kwargs(_CROSSING, course_variation=3.0, range_variation=0.3)
     seeds = [0, 1, 5]

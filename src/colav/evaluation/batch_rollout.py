@@ -62,6 +62,17 @@ class MemberEnv:
     def world(self):
         return self._venv.sim.world(self._i)
 
+    @property
+    def nav(self):
+        """The member's navigation features of the last evaluation (as ``ColavEnv.nav``)."""
+        from colav.sim.batch import _nav_row
+
+        ev = self._venv.sim.last
+        j = np.flatnonzero(ev.m == self._i)
+        if not j.size:
+            raise RuntimeError(f"member {self._i} was not evaluated in the last step")
+        return _nav_row(ev.nav, int(j[0]))
+
 
 def _policies(policy, n: int):
     from colav.policies import resolve
