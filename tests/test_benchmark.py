@@ -305,12 +305,13 @@ def test_plan_units_seeds_variation_and_random_cases():
     assert back["scenario"].case == HEAD_ON
 
 
-def test_coastal_runs_at_heading_zero_only():
+def test_coastal_runs_at_every_heading():
+    """The real coastlines rotate with the scene (colav.suites.rotate) like every suite."""
     from colav.suites import load_suite
 
     cases = {"coastal": load_suite("coastal")[:1]}
     units, _, notes = bm.plan_units(["hold_course"], cases, 1, 0, (0.0, 90.0))
-    assert [u.heading for u in units] == [0.0] and "heading 0 only" in notes[0]
+    assert [u.heading for u in units] == [0.0, 90.0] and not notes
 
 
 def test_bad_arguments_are_clear_errors(tmp_path):

@@ -105,8 +105,8 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
             f"Variation per episode (unless --exact): geometric cases (imazu, dnv, ais, ...) "
             f"course +-{cv:g} deg about the meeting point and start range x U(1, {1 + rv:g}); "
             "the thesis encounters their own +-5 deg (1 deg overtaking); the random suite's "
-            "cases are episodes (--episodes N = N cases, one episode each). A real coastline "
-            "(coastal) runs at heading 0 only.", 79),
+            "cases are episodes (--episodes N = N cases, one episode each). --heading rotates "
+            "the whole scene, the real coastlines included.", 79),
         formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--policy", action="append", type=policy_list_argument, metavar="POLICY",
                    help=f"repeatable, or a comma list: {policy_help()} (default: the shipped "

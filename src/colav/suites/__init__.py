@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import importlib
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, fields, is_dataclass
 from pathlib import Path
 
 from colav.config import ConfigError
@@ -50,7 +50,8 @@ class SuiteInfo:
     loader: str
     description: str
     rotatable: bool = True
-    """The scene may be rotated (False for the real coastline)."""
+    """The scene may be rotated (every suite: the coastal scenarios through
+    :class:`colav.suites.rotate.RotatedScenario`)."""
 
 
 SUITES: dict[str, SuiteInfo] = {s.name: s for s in (
@@ -67,8 +68,7 @@ SUITES: dict[str, SuiteInfo] = {s.name: s for s in (
     SuiteInfo("ais", "colav.suites.ais:ais_cases",
               "the shipped real AIS encounters (DMA Göteborg, MarineCadastre Boston)"),
     SuiteInfo("coastal", "colav.suites.builtin:coastal_cases",
-              "Trondheim, Ørland-Agdenes, Froan: real coast, synthetic traffic",
-              rotatable=False),
+              "Trondheim, Ørland-Agdenes, Froan: real coast, synthetic traffic"),
 )}
 """Every suite by name."""
 
@@ -110,11 +110,19 @@ def case_env_kwargs(case: Case, heading: float = 0.0, **variation) -> dict:
     (geometric cases) or scenario options (scenario cases)."""
     if case.scenario is not None:
         opts = {**case.scenario_options, **variation}
-        if heading:
-            if not SUITES.get(case.suite, SuiteInfo("", "", "")).rotatable:
-                raise ConfigError(f"case {case.key} cannot be rotated (real coastline)")
-            opts["path_angle"] = opts.get("path_angle", 0.0) + heading
         kw = {"scenario": case.scenario, "scenario_options": opts}
+        if heading:
+            from colav.envs.scenarios import scenario_class
+
+            cls, _ = scenario_class(case.scenario)
+            cc = getattr(cls, "config_class", None)
+            if is_dataclass(cc) and "path_angle" in {f.name for f in fields(cc)}:
+                opts["path_angle"] = opts.get("path_angle", 0.0) + heading  # its own rotation
+            else:  # any other scenario: its built world rotated (colav.suites.rotate)
+                kw = {"scenario": "colav.suites.rotate:RotatedScenario",
+                      "scenario_options": {"scenario": case.scenario, "heading": float(heading),
+                                           "options": opts},
+                      "config": {"max_episode_steps": int(getattr(cls, "max_episode_steps"))}}
     else:
         from colav.suites.scenario import CaseScenario
 
