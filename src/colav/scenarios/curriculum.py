@@ -20,6 +20,12 @@ Each ``build`` draws one component from the env RNG with probabilities ``weights
   ``U(-speed_variation, +speed_variation)`` relative (default 20 %), start range
   ``U(start_range)`` (default 1500-2500 m) and the whole scene rotated by a uniform path angle.
 
+Mixed traffic (``reactive_share``, ``behaviour_mix``; default off): each target ship is
+reactive with probability ``reactive_share`` -- steered from its own bridge by a planner drawn
+from ``behaviour_mix`` (:class:`colav.baselines.traffic.PlannedTargetShips`) -- in the
+encounter episodes and on the training sea (where it overrides ``TrafficConfig``). The
+behaviours are drawn after the geometry, so a seed gives the same scene with or without them.
+
 All randomness comes from the RNG passed to ``build`` (the env's ``reset(seed)``), so the same
 seed gives the same episode. The evaluation harnesses never use this scenario: the training
 distribution is judged on ``colav/MovingObstacles-v0`` and the COLREG suite on its own ids.
@@ -32,6 +38,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from colav.baselines.traffic import check_mix, draw_behaviours, plan_traffic
 from colav.config import ConfigError, check_interval, check_range, override
 from colav.scenarios.encounters import MIN_START_RANGE, SPECS, EncounterScenario
 from colav.scenarios.random_sea import MovingObstaclesScenario
@@ -65,6 +72,15 @@ class CurriculumConfig:
     start_range: tuple[float, float] = (MIN_START_RANGE, MIN_START_RANGE + 1000.0)
     """Uniform range of an encounter's start range [m], low >= MIN_START_RANGE (the sensor
     range). Source: colav choice (1500-2500 m)."""
+    reactive_share: float | None = None
+    """Probability that a target ship is reactive (a planner on its own bridge,
+    colav.baselines.traffic.PlannedTargetShips), in the encounter episodes and (overriding
+    TrafficConfig.reactive_share) on the training sea [-]; None: encounter targets keep course
+    and the sea follows EnvConfig.traffic. Source: colav choice (issue [2.5]); None keeps the
+    shipped agents' training episodes bit for bit."""
+    behaviour_mix: dict[str, float] = field(default_factory=lambda: {"rules": 1.0})
+    """Weights of the reactive ships' behaviours over "rules", "sbmpc", "vo" [-] (normalised;
+    used when reactive_share is set). Source: colav choice, as TrafficConfig.behaviour_mix."""
 
     def __post_init__(self):
         own = "CurriculumConfig"
@@ -85,6 +101,9 @@ class CurriculumConfig:
         check_range(own, "variation", self.variation, 0.0, 180.0, unit="deg")
         check_range(own, "speed_variation", self.speed_variation, 0.0, 1.0, high_open=True)
         check_interval(own, "start_range", self.start_range, MIN_START_RANGE, 1e5, unit="m")
+        check_range(own, "reactive_share", self.reactive_share, 0.0, 1.0, optional=True)
+        object.__setattr__(self, "behaviour_mix",
+                           check_mix(own, "behaviour_mix", self.behaviour_mix))
 
 
 COMPONENTS = ("moving_obstacles", *SPECS)
@@ -97,7 +116,9 @@ class CurriculumScenario:
     Options (the env's ``scenario_options``, strict): the fields of :class:`CurriculumConfig`,
     ``weights`` ({component: probability}, normalised; unknown names raise an error listing
     the valid ones), ``variation`` [deg], ``speed_variation`` [-], ``start_range`` ((low, high)
-    [m], low >= 1500). The training-sea component reads ``EnvConfig.traffic``.
+    [m], low >= 1500), ``reactive_share`` and ``behaviour_mix`` (mixed traffic). The
+    training-sea component reads ``EnvConfig.traffic`` (its reactive share and mix replaced by
+    these when ``reactive_share`` is set).
     """
 
     synthetic_traffic = True
@@ -117,7 +138,11 @@ class CurriculumScenario:
         self.p = p / p.sum()
         self.variation, self.speed_variation = float(cfg.variation), float(cfg.speed_variation)
         self.start_range = tuple(float(v) for v in cfg.start_range)
-        self.sea = MovingObstaclesScenario(env_config)
+        self.reactive_share = cfg.reactive_share
+        self.behaviour_mix = dict(cfg.behaviour_mix)
+        sea = {} if cfg.reactive_share is None else {"reactive_share": cfg.reactive_share,
+                                                       "behaviour_mix": self.behaviour_mix}
+        self.sea = MovingObstaclesScenario(env_config, **sea)
         self.last_params: dict = {}
 
     @property
@@ -128,8 +153,9 @@ class CurriculumScenario:
     def build(self, rng: np.random.Generator, cfg):
         comp = self.components[int(rng.choice(len(self.components), p=self.p))]
         if comp == "moving_obstacles":
-            self.last_params = {"component": comp}
-            return self.sea.build(rng, cfg)
+            world = self.sea.build(rng, cfg)
+            self.last_params = {"component": comp, **self.sea.last_params}
+            return world
         sc = EncounterScenario(cfg, encounter=comp, bearing_variation=self.variation,
                                course_variation=self.variation,
                                speed_variation=self.speed_variation,
@@ -137,4 +163,8 @@ class CurriculumScenario:
                                start_range=float(rng.uniform(*self.start_range)))
         world = sc.build(rng, cfg)
         self.last_params = {"component": comp, **sc.last_params}
+        if self.reactive_share:  # drawn after the geometry: the same seed, the same encounter
+            (b,) = draw_behaviours(rng, 1, self.reactive_share, self.behaviour_mix)
+            plan_traffic(world, [b])
+            self.last_params["ts_behaviour"] = b
         return world

@@ -48,6 +48,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from colav.baselines.traffic import check_behaviour, plan_traffic, planner_factory
 from colav.colregs import encounters as enc
 from colav.colregs.cpa import cpa, straight_line_clearance
 from colav.colregs.presets import get_preset
@@ -271,8 +272,10 @@ class EncounterConfig:
     mirror: bool = False
     """Swap port and starboard (negate bearing and course) [-]. Source: colav choice."""
     ts_behaviour: str = "none"
-    """TS behaviour [-]: "none" (constant velocity, the thesis assumption) or "colreg"
-    (:class:`ReactiveTargetShips`). Source: colav choice."""
+    """TS behaviour [-]: "none" (constant velocity, the thesis assumption), "colreg"
+    (:class:`ReactiveTargetShips`, the simple 30 deg rule), or a planner steering the TS from
+    its own bridge (:class:`colav.baselines.traffic.PlannedTargetShips`): "rules", "sbmpc",
+    "vo" or a "module:Class" planner. Source: colav choice (issue [2.5])."""
     own_speed: float | None = None
     """Own-ship start speed U [m/s]; None: the vessel model's full-thrust top speed (10 m/s).
     Source: colav choice (the TS is placed on a collision course for this speed)."""
@@ -294,7 +297,7 @@ class EncounterConfig:
         check_range(own, "speed_variation", self.speed_variation, 0.0, 1.0, high_open=True)
         check_range(own, "path_angle", self.path_angle, -360.0, 360.0, unit="deg")
         check_bool(own, "mirror", self.mirror)
-        check_choice(own, "ts_behaviour", self.ts_behaviour, ("none", "colreg"))
+        check_behaviour(own, "ts_behaviour", self.ts_behaviour, extra=("colreg",))
         check_range(own, "own_speed", self.own_speed, 0.0, 50.0, low_open=True, unit="m/s",
                     optional=True)
 
@@ -324,9 +327,10 @@ class EncounterScenario:
     [deg] (default: the spec's ``variation``, 5 deg; 1 deg for overtaking/overtaken),
     ``speed_variation`` (relative, default 0), ``path_angle`` [deg] (rotates the whole scene
     about the OS start), ``mirror`` (swap port and starboard), ``ts_behaviour`` (``"none"``:
-    constant velocity, the thesis assumption; ``"colreg"``: :class:`ReactiveTargetShips`),
-    ``own_speed`` [m/s] (None = full-thrust top speed). The own ship starts at speed U on the
-    path.
+    constant velocity, the thesis assumption; ``"colreg"``: :class:`ReactiveTargetShips`;
+    ``"rules"``, ``"sbmpc"``, ``"vo"``, ``"module:Class"``: a planner on the TS's own bridge,
+    :class:`colav.baselines.traffic.PlannedTargetShips`), ``own_speed`` [m/s] (None =
+    full-thrust top speed). The own ship starts at speed U on the path.
     """
 
     synthetic_traffic = True
@@ -347,6 +351,8 @@ class EncounterScenario:
         self.speed_variation = float(cfg.speed_variation)
         self.path_angle, self.mirror = float(cfg.path_angle), bool(cfg.mirror)
         self.ts_behaviour = cfg.ts_behaviour
+        if self.ts_behaviour not in ("none", "colreg"):
+            planner_factory(self.ts_behaviour, 0)  # a missing planner is an error now
         self.own_speed = cfg.own_speed
         self.name = f"encounter_{self.spec.name}" + ("_mirrored" if self.mirror else "")
         self.last_params: dict = {}
@@ -384,6 +390,8 @@ class EncounterScenario:
                       hull_beam=cfg.vessel.hull_beam, ships=ships)
         if isinstance(ships, ReactiveTargetShips):
             ships.world = world
+        elif self.ts_behaviour != "none":
+            plan_traffic(world, self.ts_behaviour)
         ov = np.array([U * math.cos(rot), U * math.sin(rot)])
         tv = V * np.array([math.cos(c), math.sin(c)])
         tcpa, dcpa = cpa(p0, tv - ov)

@@ -9,10 +9,11 @@ scenario by name are in :mod:`colav.envs.scenarios`.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
+from colav.baselines.traffic import check_mix, draw_behaviours, plan_traffic, planner_factory
 from colav.config import ConfigError, check_interval, check_range, override
 from colav.dynamics.cybership2 import VesselState
 from colav.geometry import wrap_angle
@@ -62,6 +63,14 @@ class TrafficConfig:
     ``gym_auv/envs/movingobstacles.py``)."""
     start_heading_spread: float = math.pi
     """Initial heading is path angle + U(-a, a) [rad]. Source: predecessor (fully random)."""
+    reactive_share: float = 0.0
+    """Probability that a target ship is reactive, steered by a planner from its own bridge
+    (colav.baselines.traffic.PlannedTargetShips) instead of keeping course and speed [-].
+    Source: colav choice (issue [2.5]); 0 keeps the thesis traffic and the shipped agents'
+    episodes bit for bit."""
+    behaviour_mix: dict[str, float] = field(default_factory=lambda: {"rules": 1.0})
+    """Weights of the reactive ships' behaviours over "rules", "sbmpc", "vo" [-] (normalised).
+    Source: colav choice (the rule state machine: the cheapest traffic that gives way)."""
 
     def __post_init__(self):
         own = "TrafficConfig"
@@ -81,6 +90,9 @@ class TrafficConfig:
         check_range(own, "start_offset", self.start_offset, 0.0, unit="m")
         check_range(own, "start_heading_spread", self.start_heading_spread, 0.0, math.pi,
                     unit="rad")
+        check_range(own, "reactive_share", self.reactive_share, 0.0, 1.0)
+        object.__setattr__(self, "behaviour_mix",
+                           check_mix(own, "behaviour_mix", self.behaviour_mix))
 
 
 MAX_OBJECTS = 1000
@@ -114,6 +126,10 @@ class MovingObstaclesScenario:
     def __init__(self, env_config=None, **options):
         base = env_config.traffic if env_config is not None else TrafficConfig()
         self.config = override(base, options)
+        self.last_params: dict = {}
+        if self.config.reactive_share > 0:
+            for b in self.config.behaviour_mix:  # a missing planner is an error now
+                planner_factory(b)
 
     @property
     def traffic(self) -> TrafficConfig:
@@ -170,10 +186,15 @@ class MovingObstaclesScenario:
             length.append(L)
             beam.append(B)
         ships = TargetShips(pos, course, speed, length, beam)
-        return World(path=path, own=own, hull_length=cfg.vessel.hull_length,
-                     hull_beam=cfg.vessel.hull_beam,
-                     circles=StaticCircles(np.array(centers).reshape(-1, 2), np.array(radii)),
-                     ships=ships)
+        world = World(path=path, own=own, hull_length=cfg.vessel.hull_length,
+                      hull_beam=cfg.vessel.hull_beam,
+                      circles=StaticCircles(np.array(centers).reshape(-1, 2), np.array(radii)),
+                      ships=ships)
+        if tc.reactive_share > 0:  # drawn after the layout: the same seed, the same sea
+            behaviours = draw_behaviours(rng, len(pos), tc.reactive_share, tc.behaviour_mix)
+            plan_traffic(world, behaviours)
+            self.last_params = {"ts_behaviour": behaviours}
+        return world
 
 
 def _count_try(tries: int, what: str, fields: str) -> int:

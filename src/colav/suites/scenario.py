@@ -16,7 +16,11 @@ ratio and a common or per-target meeting time, not by a range):
    ``start_range + target radius`` (``start_range`` default 1550 m, 50 m beyond the
    1500 m sensor), times ``U(1, 1 + range_variation)`` per episode;
 3. the whole scene is rotated by ``heading`` about the own start (the outcome must not depend
-   on it; the benchmark reports the spread).
+   on it; the benchmark reports the spread);
+4. ``ts_behaviour`` (one name or one per target) lets the targets give way by the rules from
+   their own bridges (``"rules"``, ``"sbmpc"``, ``"vo"``:
+   :class:`colav.baselines.traffic.PlannedTargetShips`); ``"none"`` (default) keeps the
+   case's scripted motion.
 
 The own ship starts at speed ``U`` (default: the vessel's full-thrust speed, 10 m/s) on a
 straight path through the latest meeting point and ``after_meeting`` beyond it.
@@ -31,6 +35,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from colav.baselines.traffic import check_behaviours, per_ship, plan_traffic, planner_factory
 from colav.colregs.cpa import cpa, straight_line_clearance
 from colav.config import ConfigError, check_range, override
 from colav.dynamics.cybership2 import VesselModel, VesselState
@@ -67,9 +72,16 @@ class CaseConfig:
     own_speed: float | None = None
     """Own start speed [m/s]; None: the case's, else the full-thrust speed. Source: colav
     choice."""
+    ts_behaviour: str | tuple[str, ...] = "none"
+    """Target-ship behaviour [-]: one name for every target or a list, one per target in the
+    case's order: "none" (the case's scripted motion), "rules", "sbmpc", "vo" or a
+    "module:Class" planner (:class:`colav.baselines.traffic.PlannedTargetShips`). Source:
+    colav choice (issue [2.5])."""
 
     def __post_init__(self):
         own = "CaseConfig"
+        object.__setattr__(self, "ts_behaviour",
+                           check_behaviours(own, "ts_behaviour", self.ts_behaviour))
         check_range(own, "heading", self.heading, -360.0, 360.0, unit="deg")
         check_range(own, "course_variation", self.course_variation, 0.0, 90.0, unit="deg")
         check_range(own, "range_variation", self.range_variation, 0.0, 10.0)
@@ -120,6 +132,15 @@ class CaseScenario:
         self.map_name = None
         self.last_params: dict = {}
         self._polygons = StaticPolygons(self.case.polygons) if self.case.polygons else None
+        n = len(self.case.targets)
+        tb = self.config.ts_behaviour
+        if not isinstance(tb, str) and len(tb) != n:
+            raise ConfigError(f"CaseConfig.ts_behaviour lists {len(tb)} behaviours; case "
+                              f"{self.case.key} has {n} target ships")
+        self.ts_behaviours = per_ship(tb, n)
+        for k, b in enumerate(self.ts_behaviours):
+            if b != "none":
+                planner_factory(b, k)  # a missing planner is an error now, not at reset
 
     @classmethod
     def of(cls, case, env_config=None, **options) -> CaseScenario:
@@ -234,6 +255,8 @@ class CaseScenario:
         world = World(path=path, own=own, hull_length=cfg.vessel.hull_length,
                       hull_beam=cfg.vessel.hull_beam, circles=circles, ships=ships,
                       polygons=polygons)
+        if n:
+            plan_traffic(world, self.ts_behaviours)
         ov = np.array([U * math.cos(psi0), U * math.sin(psi0)])
         per = []
         for k in range(n):
@@ -260,4 +283,6 @@ class CaseScenario:
             "clearance_no_action": min((p["clearance_no_action"] for p in per
                                         if "clearance_no_action" in p), default=math.inf),
         }
+        if any(b != "none" for b in self.ts_behaviours):
+            self.last_params["ts_behaviour"] = list(self.ts_behaviours)
         return world
