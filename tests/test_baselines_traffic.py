@@ -144,6 +144,7 @@ def test_scripted_ships_are_the_base_class_bit_for_bit():
             assert np.array_equal(ships.position[k], ref.position[k])
             assert np.array_equal(ships.velocity[k], ref.velocity[k])
             assert ships.heading[k] == ref.heading[k]
+            assert np.array_equal(ships.vertices[k], ref.vertices[k])
     assert not np.allclose(ships.position[2], ref.position[2])  # the planned one turned
 
 
@@ -306,6 +307,53 @@ def test_config_and_behaviour_errors():
     with pytest.raises(ConfigError, match="target ship 0: behaviour 'nosuch.module:X' needs"):
         PlannedTargetShips([[0.0, 0.0]], [0.0], [1.0], [10.0], [2.0],
                            behaviours=["nosuch.module:X"])
+
+
+class Hooked(Fixed):
+    """A planner class made per ship by ``for_target_ship(info)``."""
+
+    @classmethod
+    def for_target_ship(cls, info):
+        p = cls()
+        p.info = info
+        return p
+
+
+def test_for_target_ship_gets_the_ship_kinematics_and_its_leg():
+    """info: look-ahead 5 L, turning radius max(2.5 L, U / 1 deg/s), the IMO speed-change
+    limit, and leg() follows the track's legs."""
+    track = (np.array([0.0, 100.0, 200.0]), np.array([[0.0, 0.0], [600.0, 0.0],
+                                                      [600.0, 600.0]]))
+    ships = PlannedTargetShips([[0.0, 0.0], [0.0, 0.0]], [0.0, 1.0], [0.0, 3.0], [60.0, 200.0],
+                               [10.0, 30.0], tracks=[track, None],
+                               behaviours=[f"{__name__}:Hooked"] * 2, config=ALWAYS)
+    a, b = ships.planners[0].info, ships.planners[1].info
+    assert (a.index, a.length, a.speed, a.lookahead) == (0, 60.0, 6.0, 300.0)
+    assert a.turning_radius == pytest.approx(6.0 / math.radians(1.0))  # 343.8 m > 150 m
+    assert b.turning_radius == 500.0  # 2.5 x 200 m > 3 / (1 deg/s) = 171.9 m
+    assert a.max_acceleration == pytest.approx(36.0 / (30 * 60.0))
+    assert b.max_acceleration == pytest.approx(9.0 / (30 * 200.0))
+    _world(ships, own=VesselState(-9000.0, 0.0, 0.0, 0.0, 0.0, 0.0))
+    assert a.leg() == (0.0, 0.0, 0.0, 600.0)
+    assert b.leg() == (0.0, 0.0, 1.0, math.inf)
+    _run(ships, 150)
+    x, y, c, ln = a.leg()
+    assert (x, y, ln) == (600.0, 0.0, math.inf) and c == pytest.approx(math.pi / 2)
+
+
+def test_sbmpc_target_predicts_with_the_target_kinematics():
+    sbmpc = pytest.importorskip("colav.baselines.sbmpc")
+    from colav.baselines.traffic import SBMPCTargetPlanner
+
+    ships = PlannedTargetShips([[0.0, 0.0]], [0.0], [6.0], [150.0], [24.0], behaviours="sbmpc")
+    p = ships.planners[0]
+    if not isinstance(p, SBMPCTargetPlanner):  # SBMPCPlanner has its own for_target_ship
+        pytest.skip("SBMPCPlanner.for_target_ship is used")
+    c = p.config
+    assert isinstance(p.inner, sbmpc.SBMPCPlanner)
+    assert (c.lookahead, c.course_time_constant, c.turning_radius) == \
+        (750.0, 30.0, 375.0)  # 5 L; T_chi; max(2.5 L, 6 m/s / (1 deg/s) = 343.8 m)
+    assert c.top_speed == 6.0 and c.surge_time_constant == 60.0
 
 
 def test_plan_traffic_leaves_all_none_worlds_alone():

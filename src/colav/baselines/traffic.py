@@ -64,9 +64,11 @@ from typing import Any
 
 import numpy as np
 
+from colav import kernels as _kernels
 from colav.baselines.base import KEEP, Command, ShipState, Traffic
 from colav.config import ConfigError, check_range
 from colav.geometry import TWO_PI
+from colav.kernels import _jit
 from colav.world.obstacles import TargetShips
 
 PLANNERS: dict[str, str] = {
@@ -287,6 +289,13 @@ class PlannedTargetShips(TargetShips):
         self._pk = np.array([k for k, b in enumerate(behaviours) if not isinstance(b, str)
                              or b != "none"], np.intp)
         self._guidance()
+        self._all_planned = len(self._pk) == n
+        self._vbuf = np.zeros(self._body.shape)
+        # ship k's picture: rows of (own ship, targets) without row k + 1
+        self._rows = {int(k): np.array([0] + [j + 1 for j in range(n) if j != k], np.intp)
+                      for k in self._pk}
+        self._slot = {int(k): j for j, k in enumerate(self._pk)}
+        self._sizes: dict = {}
         self.infos: list[TargetShipInfo] = []
         for j, k in enumerate(self._pk):
             info = self._info(j, k)
@@ -315,7 +324,8 @@ class PlannedTargetShips(TargetShips):
     def _guidance(self) -> None:
         """Per planned ship its legs ``[(x, y, dx, dy, alpha, length, speed), ...]`` (a
         straight ship: one endless leg along its start course; a tracked ship: its track's
-        legs of non-zero length, the last one endless) and its constants."""
+        legs of non-zero length, the last one endless), their padded table for the kernel
+        and the ship's constants."""
         cfg = self.config
         self._legs: list[list[tuple]] = []
         self._track_info: list = []  # None, or (times, raw segment index of each leg)
@@ -344,46 +354,59 @@ class PlannedTargetShips(TargetShips):
                              float(ln[g] / (t[g + 1] - t[g]))))
             self._legs.append(legs)
             self._track_info.append((t, idx))
-        L = [float(self.lengths[k]) for k in self._pk]
-        self._lookahead = [cfg.lookahead * v for v in L]
-        self._turn_radius = [0.5 * cfg.tactical_diameter * v for v in L]
+        m = len(self._pk)
+        nlegs = np.array([len(lg) for lg in self._legs], np.int64).reshape(m)
+        self._legtab = np.zeros((m, int(nlegs.max(initial=1)), 7))
+        for j, legs in enumerate(self._legs):
+            self._legtab[j, :len(legs)] = legs
+        # the kernel's state: one float and one int table (columns _X ... and _LEG ...), with
+        # a named view of each column
+        self._F = np.zeros((m, _NF))
+        self._I = np.zeros((m, 3), np.int64)
+        F, In = self._F, self._I
+        (self._x, self._y, self._chi, self._u, self._chig, self._ug, self._cc, self._cs,
+         self._lookahead, self._turn_radius, self._acc, self._crel, self._active) = F.T
+        self._leg = In[:, _LEG]
+        In[:, _NLEGS], In[:, _PK] = nlegs, self._pk
+        L = self.lengths[self._pk].astype(float)
+        F[:, _LOOK] = cfg.lookahead * L
+        F[:, _RAD] = 0.5 * cfg.tactical_diameter * L
         self._max_rate = math.radians(cfg.max_turn_rate)
-        top = [max((lg[6] for lg in legs), default=0.0) for legs in self._legs]
-        self._acc = [max(u0, 1.0) ** 2 / (2.0 * cfg.stopping_reach * v) for u0, v in zip(top, L)]
+        top = np.array([max(lg[6] for lg in legs) for legs in self._legs]).reshape(m)
+        F[:, _ACC] = np.maximum(top, 1.0) ** 2 / (2.0 * cfg.stopping_reach * L)
 
     def _info(self, j: int, k: int) -> TargetShipInfo:
         cfg = self.config
-        legs = self._legs[j]
-        u0 = legs[0][6]
+        u0 = self._legs[j][0][6]
         rate = self._max_rate
         return TargetShipInfo(
             index=int(k), length=float(self.lengths[k]), beam=float(self.beams[k]),
-            speed=float(u0), lookahead=self._lookahead[j],
+            speed=float(u0), lookahead=float(self._lookahead[j]),
             course_time_constant=cfg.course_time_constant,
             speed_time_constant=cfg.speed_time_constant,
-            turning_radius=max(self._turn_radius[j], u0 / rate), max_turn_rate=rate,
-            max_acceleration=self._acc[j], replan_interval=cfg.replan_interval,
+            turning_radius=max(float(self._turn_radius[j]), u0 / rate), max_turn_rate=rate,
+            max_acceleration=float(self._acc[j]), replan_interval=cfg.replan_interval,
             leg=_Leg(self, j))
 
     def _reset_state(self) -> None:
         m = len(self._pk)
         self.time = 0.0
-        self._leg = [0] * m
-        self._x, self._y = [0.0] * m, [0.0] * m
-        self._chi, self._u = [0.0] * m, [0.0] * m
-        self._active = [False] * m
+        self._F[:, :_LOOK] = 0.0  # position, course, speed, guidance, command
+        self._cs[:] = 1.0
+        self._crel[:] = 1.0
+        self._active[:] = 0.0
+        self._leg[:] = 0
         self._waiting = []  # planned ships not yet started (timed tracks before their start)
         self._next = [0.0] * m
         self._cmd: list[Command] = [KEEP] * m
-        self._c = [(0.0, 1.0, True)] * m  # (course, speed, relative) of each command
         self.commands: list[list] = [[] for _ in range(m)]
         for j, k in enumerate(self._pk):
             p = self.planners[k]
             if hasattr(p, "reset"):
                 p.reset()
             if self._track_info[j] is None:
-                self._x[j], self._y[j] = float(self.p0[k, 0]), float(self.p0[k, 1])
-                self._chi[j], self._u[j] = float(self.course0[k]), float(self.speed0[k])
+                self._x[j], self._y[j] = self.p0[k, 0], self.p0[k, 1]
+                self._chi[j], self._u[j] = self.course0[k], self.speed0[k]
                 self._active[j] = True
             else:
                 self._waiting.append(j)
@@ -400,8 +423,8 @@ class PlannedTargetShips(TargetShips):
             tc = min(max(t, float(times[0])), float(times[-1]))
             g = int(np.clip(np.searchsorted(times, tc, side="right") - 1, 0, len(times) - 2))
             w = (tc - times[g]) / (times[g + 1] - times[g])
-            self._x[j] = float(xy[g, 0] + w * (xy[g + 1, 0] - xy[g, 0]))
-            self._y[j] = float(xy[g, 1] + w * (xy[g + 1, 1] - xy[g, 1]))
+            self._x[j] = xy[g, 0] + w * (xy[g + 1, 0] - xy[g, 0])
+            self._y[j] = xy[g, 1] + w * (xy[g + 1, 1] - xy[g, 1])
             leg = int(np.clip(np.searchsorted(idx, g, side="right") - 1, 0, len(idx) - 1))
             self._leg[j] = leg
             lg = self._legs[j][leg]
@@ -414,6 +437,7 @@ class PlannedTargetShips(TargetShips):
         if not hasattr(self, "_x"):  # the base class' constructor: scripted motion only
             super().set_time(t)
             return
+        n_sub, h = 0, 0.0
         if t <= 0.0:
             self._reset_state()
         elif t < self.time - 1e-9:
@@ -421,112 +445,98 @@ class PlannedTargetShips(TargetShips):
         elif t > self.time:
             n_sub = max(1, int(math.ceil((t - self.time) / self.config.max_substep - 1e-9)))
             h = (t - self.time) / n_sub
-            for i in range(n_sub):
-                if self._waiting:
-                    self._activate(self.time + i * h)
-                self._step(h)
-        super().set_time(t)  # the scripted ships ("none") and the base arrays
+        t0 = self.time
+        if self._all_planned and not self._waiting:
+            self.time = t  # every row is written by the kernel
+        else:
+            super().set_time(t)  # the scripted ships ("none") and the base arrays
         if self._pk.size:
-            if self._waiting:
+            if self._waiting:  # sub-step by sub-step, starting tracked ships on time
+                for i in range(n_sub):
+                    self._activate(t0 + i * h)
+                    self._kernel(1, h)
                 self._activate(t)
-            self._write()
+                self._kernel(0, h)
+            else:
+                self._kernel(n_sub, h)
             if self.world is not None:
                 self._plan(t)
         self._rotated = None
-        self._vertices = None
+        # the kernel wrote every ship's hull unless some are scripted or not yet started
+        self._vertices = self._vbuf if self._all_planned and not self._waiting else None
 
-    def _write(self) -> None:
-        """Copy the planned ships' kinematic state into the base arrays."""
-        pos, head, vel = self.position, self.heading, self.velocity
-        for j, k in enumerate(self._pk):
-            if self._active[j]:
-                chi, u = self._chi[j], self._u[j]
-                pos[k, 0], pos[k, 1] = self._x[j], self._y[j]
-                head[k] = chi
-                vel[k, 0], vel[k, 1] = u * math.cos(chi), u * math.sin(chi)
+    def _kernel(self, n_sub: int, h: float) -> None:
+        c = self.config
+        f_chi = -math.expm1(-h / c.course_time_constant)
+        f_u = -math.expm1(-h / c.speed_time_constant)
+        _advance(n_sub, h, f_chi, f_u, self._max_rate, self._F, self._I, self._legtab,
+                 self.position, self.heading, self.velocity, self._body, self._vbuf)
 
-    def _los(self, j: int) -> tuple[float, float]:
-        """Ship ``j``'s guidance now: LOS course to its track, the leg speed (switching to
-        the next leg once past the end of this one)."""
-        legs = self._legs[j]
-        x, y = self._x[j], self._y[j]
-        while True:
-            ax, ay, dx, dy, alpha, ln, ug = legs[self._leg[j]]
-            rx, ry = x - ax, y - ay
-            if rx * dx + ry * dy < ln:  # the last leg is endless
-                break
-            self._leg[j] += 1
-        e = ry * dx - rx * dy  # cross-track error, + to starboard of the leg
-        return alpha + math.atan2(-e, self._lookahead[j]), ug
-
-    def _step(self, h: float) -> None:
-        """Move the active planned ships by ``h`` seconds (the module docstring's model)."""
-        f_chi = -math.expm1(-h / self.config.course_time_constant)
-        f_u = -math.expm1(-h / self.config.speed_time_constant)
-        max_rate = self._max_rate
-        for j in range(len(self._pk)):
-            if not self._active[j]:
-                continue
-            chi_g, u_g = self._los(j)
-            cc, cs, rel = self._c[j]
-            chi_c, u_c = (chi_g + cc, cs * u_g) if rel else (cc, cs)
-            chi, u = self._chi[j], self._u[j]
-            lim = min(max_rate, u / self._turn_radius[j]) * h
-            err = (chi_c - chi + math.pi) % TWO_PI - math.pi
-            dchi = min(max(err * f_chi, -lim), lim)
-            acc = self._acc[j] * h
-            du = min(max((max(u_c, 0.0) - u) * f_u, -acc), acc)
-            chi_m, s = chi + 0.5 * dchi, (u + 0.5 * du) * h
-            self._x[j] += s * math.cos(chi_m)
-            self._y[j] += s * math.sin(chi_m)
-            self._chi[j] = (chi + dchi + math.pi) % TWO_PI - math.pi
-            self._u[j] = max(u + du, 0.0)
+    @property
+    def vertices(self) -> np.ndarray:
+        """Hull vertices ``(n, 5, 2)`` at the current time (the base class' arithmetic, with
+        no intermediate stack: headings change every step here)."""
+        if self._vertices is None:
+            c, s = np.cos(self.heading)[:, None], np.sin(self.heading)[:, None]
+            bx, by = self._body[..., 0], self._body[..., 1]
+            v = np.empty(self._body.shape)
+            v[..., 0] = (c * bx - s * by) + self.position[:, 0, None]
+            v[..., 1] = (s * bx + c * by) + self.position[:, 1, None]
+            self._vertices = v
+        return self._vertices
 
     # -- planning -------------------------------------------------------------------------------
-    def picture(self, k: int) -> tuple[ShipState, Traffic]:
+    def picture(self, k: int, _all=None) -> tuple[ShipState, Traffic]:
         """Ship ``k``'s own state and its picture of the other vessels (own ship first, then
         the other target ships by index) at the current time."""
         w = self.world
-        o = w.own
-        others = [j for j in range(len(self)) if j != k]
-        pos = np.empty((len(others) + 1, 2))
-        vel = np.empty((len(others) + 1, 2))
-        pos[0] = (o.x, o.y)
-        vel[0] = o.velocity
-        pos[1:] = self.position[others]
-        vel[1:] = self.velocity[others]
-        length = np.concatenate([[w.hull_length], self.lengths[others]])
-        beam = np.concatenate([[w.hull_beam], self.beams[others]])
+        P, V = self._all_vessels() if _all is None else _all
+        rows = self._rows[k]
+        sizes = self._sizes.get(k)
+        if sizes is None or sizes[2] is not w:
+            others = rows[1:] - 1
+            sizes = self._sizes[k] = (np.concatenate([[w.hull_length], self.lengths[others]]),
+                                      np.concatenate([[w.hull_beam], self.beams[others]]), w)
         land = w.polygons if len(w.polygons) else None
-        v = self.velocity[k]
-        course = float(self.heading[k])
-        me = ShipState(float(self.position[k, 0]), float(self.position[k, 1]), course,
-                       math.hypot(float(v[0]), float(v[1])), float(self.lengths[k]),
+        j = self._slot[k]
+        course, x, y = float(self._chi[j]), float(self._x[j]), float(self._y[j])
+        me = ShipState(x, y, course, float(self._u[j]), float(self.lengths[k]),
                        float(self.beams[k]), heading=course)
-        return me, Traffic(pos, vel, length, beam, land)
+        return me, Traffic(P[rows], V[rows], sizes[0], sizes[1], land)
+
+    def _all_vessels(self) -> tuple[np.ndarray, np.ndarray]:
+        """Positions and velocities ``(n + 1, 2)`` of the own ship (row 0) and the targets."""
+        o = self.world.own
+        P = np.empty((len(self) + 1, 2))
+        V = np.empty((len(self) + 1, 2))
+        P[0] = (o.x, o.y)
+        V[0] = o.velocity
+        P[1:] = self.position
+        V[1:] = self.velocity
+        return P, V
 
     def _plan(self, t: float) -> None:
+        if not self._next or t < min(self._next) - 1e-9:
+            return
         due = [j for j in range(len(self._pk))
                if self._active[j] and self._next[j] <= t + 1e-9]
         if not due:
             return
         rng = self.config.picture_range
-        if rng is not None:
-            o = self.world.own
-            px, py = self.position[:, 0], self.position[:, 1]
+        P, V = self._all_vessels()
+        if rng is not None:  # the nearest other vessel of each ship (own ship included)
+            d = np.hypot(P[:, None, 0] - P[None, :, 0], P[:, None, 1] - P[None, :, 1])
+            np.fill_diagonal(d, np.inf)
+            nearest = d.min(axis=1)
         for j in due:
             k = int(self._pk[j])
             self._next[j] = t + self.config.replan_interval
-            if rng is not None:
-                x, y = self._x[j], self._y[j]
-                d = np.hypot(px - x, py - y)
-                d[k] = math.inf
-                if min(float(d.min()), math.hypot(o.x - x, o.y - y)) > rng:
-                    self._set_command(j, KEEP)
-                    continue
-            me, traffic = self.picture(k)
-            chi_g, u_g = self._los(j)
-            cmd = self.planners[k].plan(t, me, traffic, chi_g, u_g)
+            if rng is not None and nearest[k + 1] > rng:
+                self._set_command(j, KEEP)
+                continue
+            me, traffic = self.picture(k, (P, V))
+            cmd = self.planners[k].plan(t, me, traffic, float(self._chig[j]),
+                                        float(self._ug[j]))
             if not isinstance(cmd, Command):
                 raise TypeError(f"target ship {k}: planner {self.behaviours[k]!r} returned "
                                 f"{cmd!r}, not a colav.baselines.base.Command")
@@ -535,12 +545,81 @@ class PlannedTargetShips(TargetShips):
 
     def _set_command(self, j: int, cmd: Command) -> None:
         self._cmd[j] = cmd
-        self._c[j] = (float(cmd.course), float(cmd.speed), bool(cmd.relative))
+        self._cc[j], self._cs[j], self._crel[j] = cmd.course, cmd.speed, cmd.relative
 
     def command(self, k: int) -> Command | None:
         """The command ship ``k`` steers by now (None for a scripted ship)."""
         j = np.flatnonzero(self._pk == k)
         return self._cmd[int(j[0])] if j.size else None
+
+
+# -- the compiled step ------------------------------------------------------------------------
+_X, _Y, _CHI, _U, _CHIG, _UG, _CC, _CS, _LOOK, _RAD, _ACC, _CREL, _ACTIVE = range(13)
+"""Columns of the kernel's float table: position, course, speed, guidance course and speed
+now, command (course, speed), LOS look-ahead, turning radius, speed-change limit, command
+relative (1/0), ship started (1/0)."""
+_NF = 13
+_LEG, _NLEGS, _PK = range(3)
+"""Columns of its int table: current leg, number of legs, index among the target ships."""
+
+
+def _los_one(j, F, In, legtab):
+    """LOS course and leg speed of planned ship ``j`` at its position, switching to the next
+    leg once past the end of the current one (the last is endless)."""
+    x, y = F[j, _X], F[j, _Y]
+    while True:
+        lg = legtab[j, In[j, _LEG]]
+        rx, ry = x - lg[0], y - lg[1]
+        if In[j, _LEG] >= In[j, _NLEGS] - 1 or rx * lg[2] + ry * lg[3] < lg[5]:
+            break
+        In[j, _LEG] += 1
+    e = ry * lg[2] - rx * lg[3]  # cross-track error, + to starboard of the leg
+    return lg[4] + math.atan2(-e, F[j, _LOOK]), lg[6]
+
+
+def _advance_py(n_sub, h, f_chi, f_u, max_rate, F, In, legtab, pos, head, vel, body, verts):
+    """``n_sub`` sub-steps of ``h`` seconds of every started planned ship (the module
+    docstring's model), then its guidance now (columns ``_CHIG``, ``_UG``) and its rows of
+    the base arrays ``pos``, ``head``, ``vel`` and of the hull vertices ``verts`` (``body``
+    rotated and moved, as :attr:`TargetShips.vertices`)."""
+    for j in range(F.shape[0]):
+        if F[j, _ACTIVE] == 0.0:
+            continue
+        for _ in range(n_sub):
+            g, w = _los_one(j, F, In, legtab)
+            if F[j, _CREL] != 0.0:
+                chi_c, u_c = g + F[j, _CC], F[j, _CS] * w
+            else:
+                chi_c, u_c = F[j, _CC], F[j, _CS]
+            c0, u0 = F[j, _CHI], F[j, _U]
+            lim = min(max_rate, u0 / F[j, _RAD]) * h
+            err = (chi_c - c0 + math.pi) % TWO_PI - math.pi
+            dchi = min(max(err * f_chi, -lim), lim)
+            a = F[j, _ACC] * h
+            du = min(max((max(u_c, 0.0) - u0) * f_u, -a), a)
+            chi_m, s = c0 + 0.5 * dchi, (u0 + 0.5 * du) * h
+            F[j, _X] += s * math.cos(chi_m)
+            F[j, _Y] += s * math.sin(chi_m)
+            F[j, _CHI] = (c0 + dchi + math.pi) % TWO_PI - math.pi
+            F[j, _U] = max(u0 + du, 0.0)
+        F[j, _CHIG], F[j, _UG] = _los_one(j, F, In, legtab)
+        k = In[j, _PK]
+        x, y, chi, u = F[j, _X], F[j, _Y], F[j, _CHI], F[j, _U]
+        pos[k, 0], pos[k, 1] = x, y
+        head[k] = chi
+        c, sn = math.cos(chi), math.sin(chi)
+        vel[k, 0], vel[k, 1] = u * c, u * sn
+        for i in range(body.shape[1]):
+            bx, by = body[k, i, 0], body[k, i, 1]
+            verts[k, i, 0] = (c * bx - sn * by) + x
+            verts[k, i, 1] = (sn * bx + c * by) + y
+
+
+if _kernels.ENABLED:
+    _los_one = _jit(_los_one)
+    _advance = _jit(_advance_py)
+else:  # pragma: no cover - numba missing or disabled
+    _advance = _advance_py
 
 
 # -- SB-MPC on a target ship ------------------------------------------------------------------

@@ -1,0 +1,161 @@
+"""Env steps per second on the training sea with planned (reactive) target ships.
+
+Usage:
+    python benchmarks/planned_traffic.py                    # the table of docs/baselines.md §5
+    python benchmarks/planned_traffic.py --ships 5 --n 64 --seconds 20 --mix rules sbmpc
+
+Each row steps ``colav/MovingObstacles-v0`` with ``--ships`` target ships
+(``TrafficConfig.n_moving``) and ``reactive_share`` 0 (the plain training sea) or 1 with one
+behaviour for every ship: ``keep`` (this script's planner that always keeps the guidance:
+the cost of the kinematic ships and the pictures alone), ``rules``, ``sbmpc``, ``vo``. The own
+ship is steered by the batched LOS policy (:class:`colav.policies.LOSPolicy`), so it crosses
+the traffic as a trained agent would. Two figures per row:
+
+* the single env (N = 1, ``ColavEnv``, resets included): env-steps/s;
+* the vector env (``ColavVectorEnv`` of ``--n`` members, next-step autoreset): env-steps/s
+  (members x vector steps / wall time) and per CPU-second.
+
+and the planners' own share: the mean wall time of one ``plan`` call and the calls per env
+step (every ship plans every 5 s while some vessel is within 3 km). Behaviours whose planner
+cannot be imported are skipped with a note.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+
+
+class KeepPlanner:
+    """Always keeps the guidance (the machinery's cost without a planner's)."""
+
+    name = "keep"
+
+    def reset(self):
+        pass
+
+    def plan(self, t, own, traffic, chi, u):
+        from colav.baselines.base import KEEP
+
+        return KEEP
+
+
+_PLAN_TIME = {"calls": 0, "seconds": 0.0}
+
+
+def _timed(cls):
+    """A subclass of planner class ``cls`` whose ``plan`` calls are timed."""
+    class Timed(cls):
+        def plan(self, *a, **kw):
+            t0 = time.perf_counter()
+            out = super().plan(*a, **kw)
+            _PLAN_TIME["seconds"] += time.perf_counter() - t0
+            _PLAN_TIME["calls"] += 1
+            return out
+    Timed.__name__ = cls.__name__
+    return Timed
+
+
+def _prepare(name: str) -> dict | None:
+    """The training-sea options of row ``name`` (None: its planner cannot be imported), with
+    the planner class's ``plan`` timed."""
+    import colav.baselines.traffic as traffic
+    from colav.config import ConfigError
+
+    if name == "none":
+        return {}
+    mix = name
+    if name == "keep":  # this script's planner, under the name "rules"
+        traffic.PLANNERS["rules"] = f"{__name__}:KeepPlanner"
+        mix = "rules"
+    spec = traffic.PLANNERS[mix]
+    try:
+        obj = traffic.planner_factory(spec)
+    except ConfigError as e:
+        print(f"# {name}: skipped ({e})")
+        return None
+    traffic._FACTORIES[spec] = _timed(obj) if isinstance(obj, type) else obj
+    return {"reactive_share": 1.0, "behaviour_mix": {mix: 1.0}}
+
+
+def single(ships: int, options: dict, steps: int, seed: int) -> float:
+    from colav.envs.colav_env import ColavEnv
+    from colav.policies import LOSPolicy
+
+    env = ColavEnv(scenario="moving_obstacles", scenario_options={"n_moving": ships, **options})
+    los = LOSPolicy()
+    obs, _ = env.reset(seed=seed)
+    t0 = time.perf_counter()
+    for _ in range(steps):
+        obs, _, term, trunc, _ = env.step(los.act(obs[None])[0])
+        if term or trunc:
+            obs, _ = env.reset()
+    return steps / (time.perf_counter() - t0)
+
+
+def vector(ships: int, options: dict, n: int, seconds: float, seed: int) -> dict:
+    from colav.envs.vector_env import ColavVectorEnv
+    from colav.policies import LOSPolicy
+
+    venv = ColavVectorEnv(num_envs=n, scenario="moving_obstacles",
+                          scenario_options={"n_moving": ships, **options})
+    los = LOSPolicy()
+    obs, _ = venv.reset(seed=seed)
+    for _ in range(10):
+        obs, *_ = venv.step(los.act(obs))
+    _PLAN_TIME.update(calls=0, seconds=0.0)
+    steps = 0
+    t0, c0 = time.perf_counter(), time.process_time()
+    while True:
+        obs, *_ = venv.step(los.act(obs))
+        steps += 1
+        wall = time.perf_counter() - t0
+        if wall >= seconds and steps >= 5:
+            break
+    cpu = time.process_time() - c0
+    venv.close()
+    calls = _PLAN_TIME["calls"]
+    return {"steps_per_s": n * steps / wall, "steps_per_cpu_s": n * steps / cpu,
+            "plan_ms": 1e3 * _PLAN_TIME["seconds"] / calls if calls else 0.0,
+            "plans_per_step": calls / (n * steps)}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__,
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--ships", type=int, default=5)
+    ap.add_argument("--n", type=int, default=64, help="vector-env members")
+    ap.add_argument("--seconds", type=float, default=15.0, help="per vector-env figure")
+    ap.add_argument("--steps", type=int, default=3000, help="single-env steps per figure")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--mix", nargs="*", default=["none", "keep", "rules", "sbmpc", "vo"],
+                    help="rows: none (reactive_share 0) or a behaviour for every ship")
+    ap.add_argument("--json", action="store_true")
+    args = ap.parse_args()
+    import colav.baselines.traffic as traffic
+
+    original = dict(traffic.PLANNERS)
+    rows = []
+    for name in args.mix:
+        traffic.PLANNERS.clear()
+        traffic.PLANNERS.update(original)
+        traffic._FACTORIES.clear()
+        opts = _prepare(name)
+        if opts is None:
+            continue
+        s1 = single(args.ships, opts, args.steps, args.seed)
+        v = vector(args.ships, opts, args.n, args.seconds, args.seed)
+        row = {"behaviour": name, "ships": args.ships, "single_steps_per_s": s1, "n": args.n,
+               **v}
+        rows.append(row)
+        if not args.json:
+            print(f"{name:>6}  single {s1:8.0f} steps/s   N={args.n} {v['steps_per_s']:9.0f} "
+                  f"steps/s ({v['steps_per_cpu_s']:9.0f} per CPU-s)   plan "
+                  f"{v['plan_ms']:.3f} ms x {v['plans_per_step']:.3f} per step", flush=True)
+    if args.json:
+        print(json.dumps(rows, indent=2))
+
+
+if __name__ == "__main__":
+    main()
