@@ -248,4 +248,17 @@ register("los", LOSPolicy, "scripted",
          "observation LOS path follower (the env's 3 km look-ahead), no avoidance")
 register("los-path", PathLOSPolicy, "scripted",
          "LOS path follower on the env's path (150 m look-ahead), no avoidance")
+
+
+def _baseline(path: str) -> Any:
+    module, _, attr = path.partition(":")
+    return getattr(importlib.import_module(module), attr)()
+
+
+register("sbmpc", partial(_baseline, "colav.baselines.sbmpc:SBMPCPolicy"), "baseline",
+         "scenario-based MPC (Johansen et al. 2016; psbmpc costs) on the LOS path")
+register("vo", partial(_baseline, "colav.baselines.vo:VOPolicy"), "baseline",
+         "COLREG velocity obstacles (Kuwata et al. 2014) on the LOS path")
+register("rules", partial(_baseline, "colav.baselines.rules:RulesPolicy"), "baseline",
+         "COLREG rule state machine (give way to starboard, stand on, 17(b))")
 del _name, _kw
