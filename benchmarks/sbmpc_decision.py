@@ -8,9 +8,9 @@ Usage:
 
 The scene: the own ship at 10 m/s on a straight route, targets 100-200 m long at 5-12 m/s
 placed 700-1500 m away on all sides and heading within 30 deg of the own ship (every one
-relevant and not passed, so every decision is a full evaluation). The first call (numba compilation or cache load) is left out;
-each repeat times ``--decisions`` calls and the median and best repeat are printed in µs per
-decision.
+relevant and not passed, so every decision is a full evaluation). The first call (numba
+compilation or cache load) is left out; each repeat times ``--decisions`` calls and the
+median and best repeat are printed in µs per decision.
 """
 
 from __future__ import annotations
