@@ -1,8 +1,9 @@
 """Env steps per second on the training sea with planned (reactive) target ships.
 
 Usage:
-    python benchmarks/planned_traffic.py                    # the table of docs/baselines.md §5
+    python benchmarks/planned_traffic.py                 # the speed table, docs/baselines.md §5
     python benchmarks/planned_traffic.py --ships 5 --n 64 --seconds 20 --mix rules sbmpc
+    python benchmarks/planned_traffic.py --encounters    # the encounter tables of §5
 
 Each row steps ``colav/MovingObstacles-v0`` with ``--ships`` target ships
 (``TrafficConfig.n_moving``) and ``reactive_share`` 0 (the plain training sea) or 1 with one
@@ -18,6 +19,19 @@ the traffic as a trained agent would. Two figures per row:
 and the planners' own share: the mean wall time of one ``plan`` call and the calls per env
 step (every ship plans every 5 s while some vessel is within 3 km). Behaviours whose planner
 cannot be imported are skipped with a note.
+
+``--encounters`` instead prints the two encounter tables of docs/baselines.md §5 (``--seeds``
+episodes per row, :func:`colav.evaluation.batch_rollout.record_episodes`):
+
+* thesis ``crossing_port`` (the target gives way, rule 15; the own ship stands on, rule 17)
+  for the own-ship policies ``hold_course`` and the shipped agents ``qualitative`` and
+  ``risk``, with the target's behaviour ``none``, ``colreg`` (the old 30 deg rule), ``rules``,
+  ``sbmpc`` and ``vo``: collisions, near misses (< 50 m hull to hull), the own ship's judge verdict
+  (compliant, hard violation, mean COLREG score) and the target's verdict from its own bridge
+  (:func:`colav.baselines.traffic.target_verdicts`);
+* two planner ships meeting (own ship ``SBMPCPolicy`` / ``RulesPolicy`` / ``VOPolicy`` with
+  the target of the same behaviour) in the thesis head-on, crossing (both roles) and
+  overtaking encounters: both verdicts.
 """
 
 from __future__ import annotations
@@ -25,6 +39,8 @@ from __future__ import annotations
 import argparse
 import json
 import time
+
+import numpy as np
 
 
 class KeepPlanner:
@@ -121,6 +137,79 @@ def vector(ships: int, options: dict, n: int, seconds: float, seed: int) -> dict
             "plans_per_step": calls / (n * steps)}
 
 
+def _rate(xs) -> str:
+    return f"{100.0 * sum(xs) / max(len(xs), 1):.0f} %"
+
+
+def encounter_row(encounter: str, policy, behaviour: str, seeds) -> dict | None:
+    """One row of the encounter tables (None where a planner is missing)."""
+    from colav.baselines.traffic import target_verdicts
+    from colav.colregs.judge import judge_episode
+    from colav.config import ConfigError
+    from colav.evaluation.batch_rollout import record_episodes
+    from colav.suites import case_env_kwargs, find_case
+
+    kw = case_env_kwargs(find_case("thesis", encounter), ts_behaviour=behaviour)
+    try:
+        recs = record_episodes(kw, policy, list(seeds))
+    except (ConfigError, ImportError, ValueError) as e:
+        print(f"# {encounter} {policy} {behaviour}: skipped ({e})")
+        return None
+    own = [judge_episode(r, warn=False)[0] for r in recs]
+    ts = [target_verdicts(r, 0)[0] for r in recs]
+    return {
+        "encounter": encounter, "policy": recs[0].meta["policy"], "ts_behaviour": behaviour,
+        "episodes": len(recs),
+        "collision": _rate([r.outcome["collision"] for r in recs]),
+        "near_miss": _rate([v.violations.get("near_miss", False) for v in own]),
+        "own_situation": own[0].situation,
+        "own_compliant": _rate([v.compliant for v in own]),
+        "own_hard": _rate([v.hard_violation for v in own]),
+        "own_score": f"{np.nanmean([v.colreg_score for v in own]):.2f}",
+        "ts_situation": ts[0].situation,
+        "ts_compliant": _rate([v.compliant for v in ts]),
+        "ts_score": f"{np.nanmean([v.colreg_score for v in ts]):.2f}",
+        "min_clearance": f"{min(v.clearance for v in own):.0f}",
+    }
+
+
+def encounters(seeds) -> list[dict]:
+    rows = []
+    for policy in ("hold_course", "qualitative", "risk"):
+        for behaviour in ("none", "colreg", "rules", "sbmpc", "vo"):
+            rows.append(encounter_row("crossing_port", policy, behaviour, seeds))
+    planners = []
+    try:
+        from colav.baselines.sbmpc import SBMPCPolicy
+
+        planners.append((SBMPCPolicy, "sbmpc"))
+    except ImportError as e:
+        print(f"# SB-MPC pairs skipped ({e})")
+    try:
+        from colav.baselines.rules import RulesPolicy
+
+        planners.append((RulesPolicy, "rules"))
+    except ImportError as e:
+        print(f"# rules pairs skipped ({e})")
+    try:
+        from colav.baselines.vo import VOPolicy
+
+        planners.append((VOPolicy, "vo"))
+    except ImportError as e:
+        print(f"# VO pairs skipped ({e})")
+    for cls, behaviour in planners:
+        for encounter in ("head_on", "crossing_starboard", "crossing_port", "overtaking"):
+            rows.append(encounter_row(encounter, cls(), behaviour, seeds))
+    return [r for r in rows if r is not None]
+
+
+def _markdown(rows: list[dict]) -> str:
+    keys = list(rows[0])
+    out = ["| " + " | ".join(keys) + " |", "|" + "---|" * len(keys)]
+    out += ["| " + " | ".join(str(r[k]) for k in keys) + " |" for r in rows]
+    return "\n".join(out)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__,
                                  formatter_class=argparse.RawDescriptionHelpFormatter)
@@ -132,7 +221,16 @@ def main() -> None:
     ap.add_argument("--mix", nargs="*", default=["none", "keep", "rules", "sbmpc", "vo"],
                     help="rows: none (reactive_share 0) or a behaviour for every ship")
     ap.add_argument("--json", action="store_true")
+    ap.add_argument("--encounters", action="store_true",
+                    help="the encounter tables instead of the speed table")
+    ap.add_argument("--seeds", type=int, default=20, help="episodes per encounter row")
     args = ap.parse_args()
+    if args.encounters:
+        t0 = time.perf_counter()
+        rows = encounters(range(args.seeds))
+        print(json.dumps(rows, indent=2) if args.json else _markdown(rows))
+        print(f"# {time.perf_counter() - t0:.0f} s")
+        return
     import colav.baselines.traffic as traffic
 
     original = dict(traffic.PLANNERS)

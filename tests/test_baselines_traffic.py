@@ -354,6 +354,19 @@ def test_sbmpc_target_predicts_with_the_target_kinematics():
     assert (c.lookahead, c.course_time_constant, c.turning_radius) == \
         (750.0, 30.0, 375.0)  # 5 L; T_chi; max(2.5 L, 6 m/s / (1 deg/s) = 343.8 m)
     assert c.top_speed == 6.0 and c.surge_time_constant == 60.0
+    assert c.speed_factors == (1.0,)  # course offsets only: the speed cannot follow
+
+
+def test_vo_target_chooses_courses_at_the_guidance_speed():
+    vo = pytest.importorskip("colav.baselines.vo")
+    if hasattr(vo.VOPlanner, "for_target_ship"):
+        pytest.skip("VOPlanner.for_target_ship is used")
+    ships = PlannedTargetShips([[0.0, 0.0]], [0.0], [6.0], [150.0], [24.0], behaviours="vo")
+    p = ships.planners[0]
+    assert isinstance(p, vo.VOPlanner)
+    assert p.config.speed_count == 1 and p.config.apparent_cost == 0.0
+    course, speed, _ = p.candidates(0.3, 6.0)
+    assert np.all(speed == 6.0) and len(course) == len(p.offsets)
 
 
 def test_plan_traffic_leaves_all_none_worlds_alone():

@@ -74,7 +74,7 @@ from colav.world.obstacles import TargetShips
 PLANNERS: dict[str, str] = {
     "rules": "colav.baselines.rules:RulesPlanner",
     "sbmpc": "colav.baselines.traffic:SBMPCTargetPlanner",
-    "vo": "colav.baselines.vo:VOPlanner",
+    "vo": "colav.baselines.traffic:VOTargetPlanner",
 }
 """The planner of each behaviour name (``"module:Class"``). A class with a
 ``for_target_ship(info)`` classmethod is made by it, one per ship, from that ship's
@@ -628,7 +628,10 @@ class SBMPCTargetPlanner:
     ``"sbmpc"``): its own-ship prediction is set to the target's kinematics (look-ahead,
     course time constant, turning radius, speed response of :class:`TargetShipInfo`; no rate
     lag, no sideslip) and its route to the ship's current guidance leg, so that it predicts
-    the motion the ship will really make. Where ``SBMPCPlanner`` has its own
+    the motion the ship will really make; and its behaviours are the course offsets at the
+    guidance speed only (``speed_factors = (1,)``): a ship that needs many minutes to change
+    speed (the IMO stopping bound) avoids by course, and a speed factor it cannot reach in the
+    encounter would be a choice it does not carry out. Where ``SBMPCPlanner`` has its own
     ``for_target_ship``, that is used instead."""
 
     name = "sbmpc"
@@ -649,7 +652,7 @@ class SBMPCTargetPlanner:
         want = {"lookahead": info.lookahead, "course_time_constant": info.course_time_constant,
                 "rate_time_constant": 1e-3, "turning_radius": info.turning_radius,
                 "sideslip_time": 0.0, "surge_time_constant": info.speed_time_constant,
-                "top_speed": max(info.speed, 0.1)}
+                "top_speed": max(info.speed, 0.1), "speed_factors": (1.0,)}
         self.config = dataclasses.replace(SBMPCConfig(), **{k: v for k, v in want.items()
                                                             if k in names})
         self.inner = SBMPCPlanner(self.config)
@@ -671,6 +674,30 @@ class SBMPCTargetPlanner:
         if name == "inner":
             raise AttributeError(name)
         return getattr(self.inner, name)
+
+
+class VOTargetPlanner:
+    """:class:`colav.baselines.vo.VOPlanner` steering a target ship (behaviour ``"vo"``): its
+    candidate velocities are the courses at the guidance speed only (``speed_count = 1``, and
+    so ``apparent_cost = 0``, the pure Kuwata cost). A velocity obstacle assumes the chosen
+    velocity is reached at once; a large ship turns within a minute but changes speed over
+    many (the IMO stopping bound), so a slower candidate is one it cannot carry out in the
+    encounter (measured: docs/baselines.md §5). Where ``VOPlanner`` has its own
+    ``for_target_ship``, that is used instead."""
+
+    @classmethod
+    def for_target_ship(cls, info: TargetShipInfo):
+        import dataclasses
+
+        from colav.baselines.vo import VOConfig, VOPlanner
+
+        own = getattr(VOPlanner, "for_target_ship", None)
+        if own is not None:
+            return own(info)
+        names = {f.name for f in dataclasses.fields(VOConfig)}
+        want = {"speed_count": 1, "apparent_cost": 0.0}
+        return VOPlanner(dataclasses.replace(VOConfig(), **{k: v for k, v in want.items()
+                                                           if k in names}))
 
 
 # -- scenarios' helper -------------------------------------------------------------------------
@@ -755,6 +782,6 @@ def target_verdicts(record, k: int, preset=None, warn: bool = False) -> list:
 
 
 __all__ = ["BEHAVIOURS", "PLANNERS", "PlannedTargetShips", "SBMPCTargetPlanner",
-           "TargetShipConfig", "TargetShipInfo", "make_planner",
+           "TargetShipConfig", "TargetShipInfo", "VOTargetPlanner", "make_planner",
            "check_behaviour", "check_behaviours", "check_mix", "draw_behaviours", "per_ship",
            "plan_traffic", "planner_factory", "target_verdicts"]
