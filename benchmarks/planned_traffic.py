@@ -6,9 +6,10 @@ Usage:
     python benchmarks/planned_traffic.py --encounters    # the encounter tables of §5
 
 Each row steps ``colav/MovingObstacles-v0`` with ``--ships`` target ships
-(``TrafficConfig.n_moving``) and ``reactive_share`` 0 (the plain training sea) or 1 with one
-behaviour for every ship: ``keep`` (this script's planner that always keeps the guidance:
-the cost of the kinematic ships and the pictures alone), ``rules``, ``sbmpc``, ``vo``. The own
+(``TrafficConfig.n_moving``) and ``reactive_share`` 0 (the plain training sea) or ``--share``
+(default 1) with one behaviour for every reactive ship: ``keep`` (this script's planner that
+always keeps the guidance: the cost of the kinematic ships and the pictures alone), ``rules``,
+``sbmpc``, ``vo``. The own
 ship is steered by the batched LOS policy (:class:`colav.policies.LOSPolicy`), so it crosses
 the traffic as a trained agent would. Two figures per row:
 
@@ -58,24 +59,38 @@ class KeepPlanner:
 
 
 _PLAN_TIME = {"calls": 0, "seconds": 0.0}
+_SHARE = [1.0]
+"""The reactive share of the planned rows (``--share``)."""
 
 
-def _timed(cls):
-    """A subclass of planner class ``cls`` whose ``plan`` calls are timed."""
-    class Timed(cls):
-        def plan(self, *a, **kw):
+def _time_plans() -> None:
+    """Time every target-ship planner's ``plan`` calls (wraps what
+    :func:`colav.baselines.traffic.make_planner` returns)."""
+    import colav.baselines.traffic as traffic
+
+    if getattr(traffic.make_planner, "_timed", False):
+        return
+    make = traffic.make_planner
+
+    def timed_make(behaviour, info):
+        planner = make(behaviour, info)
+        plan = planner.plan
+
+        def timed_plan(*a, **kw):
             t0 = time.perf_counter()
-            out = super().plan(*a, **kw)
+            out = plan(*a, **kw)
             _PLAN_TIME["seconds"] += time.perf_counter() - t0
             _PLAN_TIME["calls"] += 1
             return out
-    Timed.__name__ = cls.__name__
-    return Timed
+        planner.plan = timed_plan
+        return planner
+    timed_make._timed = True
+    traffic.make_planner = timed_make
 
 
 def _prepare(name: str) -> dict | None:
     """The training-sea options of row ``name`` (None: its planner cannot be imported), with
-    the planner class's ``plan`` timed."""
+    the planners' ``plan`` calls timed."""
     import colav.baselines.traffic as traffic
     from colav.config import ConfigError
 
@@ -85,14 +100,13 @@ def _prepare(name: str) -> dict | None:
     if name == "keep":  # this script's planner, under the name "rules"
         traffic.PLANNERS["rules"] = f"{__name__}:KeepPlanner"
         mix = "rules"
-    spec = traffic.PLANNERS[mix]
     try:
-        obj = traffic.planner_factory(spec)
+        traffic.planner_factory(traffic.PLANNERS[mix])
     except ConfigError as e:
         print(f"# {name}: skipped ({e})")
         return None
-    traffic._FACTORIES[spec] = _timed(obj) if isinstance(obj, type) else obj
-    return {"reactive_share": 1.0, "behaviour_mix": {mix: 1.0}}
+    _time_plans()
+    return {"reactive_share": _SHARE[0], "behaviour_mix": {mix: 1.0}}
 
 
 def single(ships: int, options: dict, steps: int, seed: int) -> float:
@@ -220,11 +234,14 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=0)
     ap.add_argument("--mix", nargs="*", default=["none", "keep", "rules", "sbmpc", "vo"],
                     help="rows: none (reactive_share 0) or a behaviour for every ship")
+    ap.add_argument("--share", type=float, default=1.0,
+                    help="reactive_share of the planned rows (default 1: every ship)")
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--encounters", action="store_true",
                     help="the encounter tables instead of the speed table")
     ap.add_argument("--seeds", type=int, default=20, help="episodes per encounter row")
     args = ap.parse_args()
+    _SHARE[0] = args.share
     if args.encounters:
         t0 = time.perf_counter()
         rows = encounters(range(args.seeds))

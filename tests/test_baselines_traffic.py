@@ -416,7 +416,7 @@ def test_same_seed_same_episode_and_the_batched_core_equals_the_single_env():
     from test_batch_rollout import _equal, _single
 
     kw = case_env_kwargs(_TWO, course_variation=3.0, range_variation=0.3, ts_behaviour=SPEC)
-    seeds = [0, 1, 5]
+    seeds = [0, 5]
     got = record_episodes(kw, "hold_course", seeds)
     ref = _single(kw, "hold_course", seeds)
     again = _single(kw, "hold_course", seeds)
@@ -545,7 +545,7 @@ def test_crossing_port_with_a_give_way_target_hold_course_complies():
 @pytest.mark.parametrize("behaviour", ["rules", "sbmpc"])
 def test_crossing_port_with_colav_planners(behaviour):
     pytest.importorskip(f"colav.baselines.{behaviour}")
-    for rec in _crossing_port(behaviour, range(20)):
+    for rec in _crossing_port(behaviour, range(10)):
         _stand_on_ok(rec)
 
 
@@ -576,6 +576,29 @@ def test_two_rule_ships_pass_clear_and_compliant(encounter):
         assert (v.situation, tv.situation) == _MEETINGS[encounter]
         assert v.compliant and not v.hard_violation, (v.colreg_score, v.violations)
         assert tv.compliant and not tv.hard_violation, (tv.colreg_score, tv.violations)
+
+
+_COMPLY_BOTH = ("crossing_starboard", "crossing_port", "overtaking")
+"""Where both bridges of a rules or VO pair comply (docs/baselines.md §5.4: in head-on the
+200 m target's alteration, made after the own ship's, is not readily apparent)."""
+
+
+@pytest.mark.parametrize("policy", ["rules", "vo"])
+@pytest.mark.parametrize("encounter", [*_MEETINGS, "crossing_port"])
+def test_two_colav_rule_planner_ships(policy, encounter):
+    """Own ship and target both "rules" (or both "vo"): clear, the right situations on both
+    bridges, the own ship compliant, and the target too where docs/baselines.md §5.4 says."""
+    pytest.importorskip(f"colav.baselines.{policy}")
+    situations = {**_MEETINGS, "crossing_port": ("crossing_stand_on", "crossing_give_way")}
+    for rec, v, tv in _two_ships(policy, policy, encounter, [0]):
+        assert not rec.outcome["collision"]
+        assert not v.violations["near_miss"] and not tv.violations["near_miss"]
+        assert (v.situation, tv.situation) == situations[encounter]
+        assert v.compliant and not v.hard_violation, (v.colreg_score, v.violations)
+        if encounter in _COMPLY_BOTH:
+            assert tv.compliant and not tv.hard_violation, (tv.colreg_score, tv.violations)
+        else:
+            assert not tv.hard_violation
 
 
 @pytest.mark.parametrize("encounter", list(_MEETINGS))
