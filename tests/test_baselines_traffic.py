@@ -224,6 +224,23 @@ def test_relative_offset_on_los_converges_to_the_parallel_track():
     assert tr[-1][1][0] == pytest.approx(0.0, abs=1e-3)
 
 
+def test_mirrored_offsets_give_mirrored_tracks():
+    """+-25 deg relative offsets on the LOS of a ship sailing north along y = 0: the tracks are
+    mirror images about its start line (the guidance and kinematics have no side bias)."""
+    out = []
+    for sign in (1.0, -1.0):
+        ships = PlannedTargetShips([[0.0, 0.0]], [0.0], [7.0], [120.0], [20.0],
+                                   behaviours=[Fixed(Command(sign * math.radians(25), 1.0))],
+                                   config=ALWAYS)
+        _world(ships, own=VesselState(-9000.0, 0.0, 0.0, 0.0, 0.0, 0.0))
+        out.append(_run(ships, 400))
+    for (p, h, _), (q, g, _) in zip(*out):
+        assert q[0, 0] == pytest.approx(p[0, 0], abs=1e-9)
+        assert q[0, 1] == pytest.approx(-p[0, 1], abs=1e-9)
+        assert g[0] == pytest.approx(-h[0], abs=1e-12)
+    assert out[0][-1][0][0, 1] > 100.0  # it did leave the line, to starboard (east)
+
+
 def test_timed_track_waits_then_follows_its_legs():
     """A planned ship on a timed track holds its first point (at rest) until the first time,
     then sails the legs at their speeds and ends on the last leg, extended."""
