@@ -222,7 +222,8 @@ def test_multiple_vessels_give_way_dominates_with_one_starboard_turn():
 def test_no_port_turn_back_to_the_guidance_while_a_port_crosser_approaches():
     """Rule 17(c) on the return: after a starboard alteration the guidance points back to
     port, but a port-side crosser latched while the own ship steered 000 deg still approaches,
-    so the planner holds 000 deg instead; once that ship is past, the guidance is followed."""
+    so the planner holds 000 deg instead; once that ship is past (TCPA < 0 and the range 50 m
+    beyond its smallest), the guidance is followed."""
     p = RulesPlanner()
     port_crosser = _mirror(_crossing(60.0, 2500.0, 190.0))
     p.plan(0.0, _own(), port_crosser, 0.0, 10.0)
@@ -232,8 +233,8 @@ def test_no_port_turn_back_to_the_guidance_while_a_port_crosser_approaches():
                     port_crosser.length, port_crosser.beam)
     cmd = p.plan(50.0, _own(course_deg=10.0, x=500.0, y=150.0), moved, back, 10.0)
     assert not cmd.relative and cmd.course == pytest.approx(0.0)
-    past = Traffic(np.array([[-300.0, 900.0]]), port_crosser.velocity, port_crosser.length,
-                   port_crosser.beam)
+    past = Traffic(np.array([[-600.0, 2000.0]]), port_crosser.velocity, port_crosser.length,
+                   port_crosser.beam)          # behind, opening, beyond its closest range
     cmd = p.plan(60.0, _own(), past, back, 10.0)
     assert cmd.relative and (cmd.course, cmd.speed) == (0.0, 1.0)
 

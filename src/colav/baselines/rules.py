@@ -8,7 +8,9 @@ it (docs/colregs.md). Per vessel, from the planner's own bridge:
    classified from this bridge by :func:`colav.colregs.encounters.classify` with the
    thresholds of the judge's preset ``preset`` (the own ship's heading, the vessel's course
    over ground) and **latched** for the episode, with the own course at that moment (the
-   course a stand-on vessel keeps).
+   course a stand-on vessel keeps; during an alteration for another vessel, the course held
+   before it) and whether it is a risk of collision then (rule 7, on the current, the
+   guidance or that course's velocity).
 2. **Give-way** (head-on, crossing with the other on the starboard side, overtaking; rules 13,
    14, 15, 16): once the no-action passing distance (both keep course and speed; hull to hull)
    is below ``risk_distance`` with ``0 < TCPA <= t_max`` (rule 7) and the vessel is within
@@ -30,12 +32,14 @@ it (docs/colregs.md). Per vessel, from the planner's own bridge:
    course and speed (the guidance) until the give-way vessel can be seen not to act --
    within ``stand_on_range`` with a predicted hull-to-hull passing distance below
    ``stand_on_dcpa`` (17(a)(ii), the judge's reading) -- then act as in 2., which only ever
-   turns to starboard. **Rule 17(c)**: while a crossing vessel on the port side still
-   approaches with a risk of collision (rule 7, on the current or the guidance velocity), no
-   course to port of the one held when its role was latched is commanded --
-   neither by an alteration nor by the return to the guidance (which then waits on that
-   course until the vessel is past). A vessel of role ``none`` with a risk as in 17(a)(ii) is
-   treated as a stand-on one (rule 2, good seamanship).
+   turns to starboard. **Rule 17(c)**: while a crossing vessel on the port side that was a
+   risk of collision when its role was latched still approaches (on the current or the
+   guidance velocity, or its range has not yet opened :data:`FLOOR_OPEN` beyond its
+   smallest), no course to port of the one held
+   when its role was latched is commanded -- neither by an alteration nor by the return to
+   the guidance (which then waits on that course until the vessel is past). A vessel of role
+   ``none`` with a risk as in 17(a)(ii) is treated as a stand-on one (rule 2, good
+   seamanship).
 4. **Several vessels**: every vessel with a duty is avoided at once by one starboard
    alteration (give-way duties dominate: the turn a stand-on vessel would not make alone is
    made for the give-way one, which the judge excuses), and no alteration may lead within
@@ -52,7 +56,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from colav.baselines.base import KEEP, Command, PlannerPolicy, ShipState, Traffic
-from colav.baselines.vo import hull_cpa, passing_side
+from colav.baselines.vo import FLOOR_OPEN, FLOOR_TOL, hull_cpa, passing_side
 from colav.colregs import encounters as enc
 from colav.colregs.presets import get_preset
 from colav.config import ConfigError, check_range
@@ -61,12 +65,6 @@ from colav.sensing.rangefinder import SENSOR_RANGE
 
 WATCH, AVOID = "watch", "avoid"
 """Per-vessel modes: no duty now / an alteration is held for it."""
-
-FLOOR_TOL = math.radians(2.0)
-"""The guidance may stray this far to port of a stand-on vessel's kept course before the
-planner holds that course [rad]: the judge's smallest detectable course change
-``course_md`` 2 deg (the LOS corrects by fractions of a degree on a straight path)."""
-
 
 @dataclass(frozen=True)
 class RulesConfig:
@@ -161,9 +159,9 @@ class RulesPlanner:
         f, d = np.meshgrid(np.asarray(c.speed_factors, float), np.radians(deltas),
                            indexing="ij")
         self.factors, self.deltas = f.reshape(-1), d.reshape(-1)   # fastest, smallest first
-        # the stand-on order: least deviation from the course and speed held, the along part
-        # weighted 3 (VOConfig.along_weight): turns up to ~45 deg, then halving the speed
-        dev = (3.0 * (1.0 - self.factors * np.cos(self.deltas)) ** 2
+        # the stand-on order: least velocity change |v - v_held|^2 (Kuwata's identity Q): half
+        # speed (0.25) just before a 30 deg turn (0.27), a stop (1) with a 60 deg one
+        dev = ((1.0 - self.factors * np.cos(self.deltas)) ** 2
                + (self.factors * np.sin(self.deltas)) ** 2)
         self.stand_on_order = np.argsort(dev, kind="stable")
         self.reset()
@@ -172,12 +170,15 @@ class RulesPlanner:
         self.roles: list = []
         self.modes: list = []
         self.kept: list = []                   # own course when the role was latched [rad]
+        self.risky: list = []                  # rule 7 held when the role was latched
+        self.closest: list = []                # smallest centre range so far [m]
         self._course: float | None = None      # the course held when the alteration began
         self._delta, self._factor = 0.0, 1.0
 
     def _resize(self, k: int) -> None:
         if len(self.roles) != k:
-            self.roles, self.modes, self.kept = [None] * k, [WATCH] * k, [0.0] * k
+            self.roles, self.modes = [None] * k, [WATCH] * k
+            self.kept, self.risky, self.closest = [0.0] * k, [False] * k, [math.inf] * k
 
     def plan(self, t: float, own: ShipState, traffic: Traffic, guidance_course: float,
              guidance_speed: float) -> Command:
@@ -207,7 +208,14 @@ class RulesPlanner:
             if self.roles[i] is None and rng[i] <= c.detect_range:
                 self.roles[i] = enc.classify(float(beta[i]), float(alpha[i]), own.speed,
                                              float(ts_speed[i]), self.preset)
-                self.kept[i] = own.course
+                # latched during an alteration for another vessel: the course held before it
+                # (where the judge's latch moves back to) is the one to keep
+                self.kept[i] = own.course if self._course is None else self._course
+                tk, dk = hull_cpa(rel_ts[i], v_ts[i] - guidance_speed * unit(self.kept[i]),
+                                  half[i])
+                self.risky[i] = bool(any(0.0 < tt <= c.t_max and dd < c.risk_distance
+                                         for tt, dd in ((tc_cur[i], dh_cur[i]),
+                                                        (tc_ref[i], dh_ref[i]), (tk, dk))))
             role = self.roles[i]
             if role is None:
                 continue
@@ -224,23 +232,24 @@ class RulesPlanner:
                   and not (tc_ref[i] > 0.0 and dh_ref[i] < clear)):
                 self.modes[i] = WATCH        # past and clear
         avoid = np.array([m == AVOID for m in self.modes], bool)
-        # rule 17(c): no port turn while a port-side crosser still approaches with a risk of
-        # collision -- no course to port of the one held when its role was latched (the
-        # judge's reference course)
-        risk = ((0.0 < tc_cur) & (tc_cur <= c.t_max) & (dh_cur < c.risk_distance)) \
-            | ((0.0 < tc_ref) & (tc_ref <= c.t_max) & (dh_ref < c.risk_distance))
+        # rule 17(c): no port turn while a port-side crosser that was a risk of collision when
+        # its role was latched still approaches -- no course to port of the one held then (the
+        # judge's reference course and rule-7 gate)
+        self.closest = [min(a, float(b)) for a, b in zip(self.closest, rng)]
         floors = [self.kept[i] for i in range(k) if self.roles[i] == enc.CROSSING_STAND_ON
-                  and tc_cur[i] > 0.0 and risk[i] and rng[i] <= c.detect_range]
+                  and self.risky[i] and rng[i] <= c.detect_range
+                  and ((tc_cur[i] > 0.0 or tc_ref[i] > 0.0)
+                       or rng[i] < self.closest[i] + FLOOR_OPEN)]
         floor = (guidance_course + max(wrap_angle(f - guidance_course) for f in floors)
                  if floors else None)
         if not avoid.any():
+            keep = self._resume()
             if floor is not None and wrap_angle(guidance_course - floor) < -FLOOR_TOL:
                 return Command(float(wrap_angle(floor)), guidance_speed, relative=False,
-                               info={"roles": list(self.roles), "modes": list(self.modes),
-                                     "floor": True})
-            return self._resume()
+                               info={**keep.info, "floor": True})
+            return keep
         if self._course is None:
-            self._course = float(guidance_course)
+            self._course = float(own.course)     # the course it is on
             self._delta, self._factor = 0.0, 1.0
 
         # candidate alterations: starboard only, from the course held; index 0 = that course
@@ -285,9 +294,9 @@ class RulesPlanner:
         held), readily apparent and clears; else held and clearing; else the held, apparent
         one with the largest worst passing distance. Least: giving way, the fastest, then the
         smallest alteration (a starboard turn before a speed change, rule 8(c)); standing on
-        only (17(b): the action that best aids), the least deviation (:attr:`stand_on_order`:
-        halving the speed before a turn of more than ~45 deg, so that the vessel is not sent
-        off alongside a port-side crosser)."""
+        only (17(b): the action that best aids), the least change of velocity
+        (:attr:`stand_on_order`: a speed reduction, which lets a port-side crosser pass ahead,
+        before a large turn away from it, which sends the vessel off alongside it)."""
         c = self.config
         held = ((self.deltas >= self._delta - 1e-9) & (self.factors <= self._factor + 1e-9)
                 & allowed)

@@ -16,47 +16,57 @@ not copied:
 
 Per plan (every ``replan_interval`` seconds of :class:`VOPolicy`):
 
-1. **Relevant targets** (within ``detect_range``, on AIS): the no-action CPA of the current
-   own velocity or of the guidance velocity ``v_g`` lies within ``t_max`` with a hull-to-hull
-   DCPA of at most ``d_min``. A relevant ship within ``act_range`` is **active** (stand-on
-   ships: below). None active: follow the guidance (:data:`~colav.baselines.base.KEEP`, the
-   live LOS) -- unless that turns to port of the course held for a port-side crosser (5.).
+1. **Relevant ships** (within ``detect_range``, on AIS): the no-action CPA of the current own
+   velocity, of the guidance velocity ``v_g`` or -- during an avoidance -- of ``v_ref`` (2.)
+   lies within ``t_max`` with a hull-to-hull DCPA of at most ``d_min`` (so that an overtaken
+   ship stays relevant until it is abeam, not only while the own ship heads for it). A
+   relevant ship within ``act_range`` is **active** (stand-on ships: 5.) and stays active
+   until it is **past** (TCPA <= 0 on the current velocity and on ``v_ref``) and the guidance
+   leads clear of it (a straight line on the live LOS course says little about a return to
+   the path). None active: follow the guidance (:data:`~colav.baselines.base.KEEP`, the
+   live LOS), unless that turns to port of the course kept for a port-side crosser (5.).
 2. **Nominal velocity and candidates**: ``v_ref`` = the guidance speed on the course the
-   guidance gave when the encounter began (kept until no ship is active: the live LOS turns
+   guidance gave when the avoidance began (kept until no ship is active: the live LOS turns
    back to the path as soon as the own ship leaves it and would pull the choice to port);
    candidate courses ``chi_ref + k * heading_step`` within ``+-heading_range``, speeds
    ``0 .. U_g`` (``speed_count`` values).
-3. **Situation** (Kuwata's labels, in colav's names), from the own heading when the ship
-   first comes within ``detect_range`` (the judge's latch range): static (speed below
-   ``min_target_speed``), head-on (courses within ``head_on_width / 2`` of reciprocal),
-   overtaken (the target abaft the own beam, bearing beyond ``overtaking_angle``), overtaking
-   (the own ship abaft the target's beam), else crossing give-way (target on the own starboard
-   side) or crossing stand-on. **Hysteresis**: the label is kept while the ship stays within
-   ``detect_range`` and ``label_memory`` seconds after (a crossing ship that has crossed
-   ahead stays a crossing ship, and the own avoidance relabels nothing).
-4. **VO**: a candidate is inside target ``i``'s velocity obstacle when the own centre, moving
-   with the relative velocity ``v - v_i`` for ``t_max``, comes within ``R_i`` of the target's
+3. **Situation**, set when the ship first comes within ``detect_range`` (the judge's latch
+   range) from the own heading then: Kuwata's labels (``classifier="kuwata"``, in colav's
+   names) -- static (speed below ``min_target_speed``), head-on (courses within
+   ``head_on_width / 2`` of reciprocal), overtaken (the ship abaft the own beam, bearing
+   beyond ``overtaking_angle``), overtaking (the own ship abaft the ship's beam), else
+   crossing give-way (the ship on the own starboard side) or crossing stand-on -- or the
+   judge's classifier (``classifier="colav"``). **Hysteresis**: the label is kept while the
+   ship stays within ``detect_range`` and ``label_memory`` seconds after (a crossing ship
+   that has crossed ahead stays a crossing ship, and the own avoidance relabels nothing).
+4. **VO**: a candidate is inside ship ``i``'s velocity obstacle when the own centre, moving
+   with the relative velocity ``v - v_i`` for ``t_max``, comes within ``R_i`` of the ship's
    centreline (a capsule along its course over its length ``L_i`` with radius
    ``R_i = safety_buffer + B_i / 2 + L_OS / 2``: both hull sizes and the buffer).
 5. **COLREG constraints** (Kuwata): with ``p = p_OS - p_i``, ``v = v - v_i``, a candidate is
    in ``V3`` (moving away) if ``p . v > 0``, else in ``V1`` when ``p_N v_E - p_E v_N > 0``
-   (the target would pass on the own starboard side: a port pass of a head-on ship, crossing
-   ahead of a starboard crosser). ``V1`` costs ``colregs_cost`` for head-on, crossing give-way
-   and overtaking ships. Stand-on ships (crossing stand-on, overtaken) get no constraint and
-   **no VO** until the give-way vessel can be seen not to act (rule 17(a)(ii): range
-   ``<= stand_on_range`` with a no-action hull DCPA below ``stand_on_dcpa``) or the own ship is
-   already manoeuvring for a give-way ship. **Rule 17(c)**: while a crossing stand-on ship
-   still approaches as a relevant ship, every candidate to port of the own heading when it was
-   labelled costs ``port_cost``, and the return to the guidance waits on that course.
+   (the ship would pass on the own starboard side: a port pass of a head-on ship, crossing
+   ahead of a starboard crosser). ``V1`` costs ``colregs_cost`` for head-on, crossing
+   give-way and overtaking ships. Stand-on ships (crossing stand-on, overtaken) get no
+   constraint and **no VO** until the give-way vessel can be seen not to act (rule
+   17(a)(ii): range ``<= stand_on_range`` with a no-action hull DCPA below
+   ``stand_on_dcpa``) or the own ship is already giving way to another ship. **Rule 17(c)**:
+   while a crossing stand-on ship that was a risk of collision when first seen still
+   approaches (on the current or the guidance velocity, or its range has not opened
+   :data:`FLOOR_OPEN` beyond its smallest), every candidate to port of the course kept for it
+   (the own heading when it was first seen, or the course held before an avoidance then in
+   progress) costs ``port_cost``, and the return to the guidance waits on that course.
 6. **Readily apparent** (rule 8(b); colav's addition, ``apparent_cost = 0`` is Kuwata's
-   method): while the own ship gives way, a candidate whose course differs less than
-   ``apparent_course`` from the course held when the avoidance began and whose speed is above
-   ``(1 - apparent_speed) U_g`` costs ``apparent_cost``.
+   method): while the own ship gives way and its course over ground has not yet turned
+   ``apparent_course`` from ``chi_ref`` (or its speed fallen to half) in this avoidance, a
+   candidate whose course differs less than ``apparent_course`` from ``chi_ref``
+   and whose speed is above ``(1 - apparent_speed) U_g`` costs ``apparent_cost`` (once made,
+   the ship may run parallel on ``chi_ref`` without being pushed back out).
 7. Choose ``argmin`` of ``vo_cost * (#VOs hit) + colregs/port/apparent costs +
-   (v_ref - v)^T Q (v_ref - v)``, ``Q = weight * diag(along_weight, 1)`` in the guidance frame
-   (``along_weight = 1`` is Kuwata's identity; colav's 3 prefers a course alteration to a speed
-   change, rule 8(c)); ties go to the faster candidate, then the smaller alteration,
-   then starboard. The command is absolute (course, speed).
+   (v_ref - v)^T Q (v_ref - v) / U_g^2``, ``Q = weight * diag(along_weight, 1)`` in the frame
+   of ``v_ref`` (``along_weight = 1`` is Kuwata's identity; colav's 3 prefers a course
+   alteration to a speed change, rule 8(c)); ties go to the faster candidate, then the
+   smaller alteration, then starboard. The command is absolute (course, speed).
 
 Land (``Traffic.land``) is not used: colav-simulator's grounding check is commented out, and
 the suites this planner is benchmarked on are open water.
@@ -71,7 +81,8 @@ import numpy as np
 
 from colav.baselines.base import KEEP, Command, PlannerPolicy, ShipState, Traffic
 from colav.colregs import encounters as enc
-from colav.config import ConfigError, check_range
+from colav.colregs.presets import get_preset
+from colav.config import ConfigError, check_choice, check_range
 from colav.geometry import cpa as geometry_cpa
 from colav.geometry import wrap_angle
 from colav.sensing.rangefinder import SENSOR_RANGE
@@ -81,7 +92,7 @@ STATIC = "static"
 
 KUWATA_LABELS = {enc.HEAD_ON: "HO", enc.CROSSING_GIVE_WAY: "CR_SS",
                  enc.CROSSING_STAND_ON: "CR_PS", enc.OVERTAKING: "OT_ing",
-                 enc.OVERTAKEN: "OT_en", STATIC: "static"}
+                 enc.OVERTAKEN: "OT_en", STATIC: "static", enc.NONE: "none"}
 """colav situation name -> the label of the colav-simulator port (CR_SS: the target on the own
 starboard side, after the fix of its swapped crossing labels)."""
 
@@ -150,6 +161,12 @@ class VOConfig:
     Source: colav choice (Kuwata's hysteresis on the situation; colav-simulator re-labels
     every ``t_colregs_update_interval`` 1 s / 20 s, which turns a crossing ship that has
     crossed ahead into an overtaking one)."""
+    classifier: str = "kuwata"
+    """Situation labels: ``"kuwata"`` (the course-difference and bearing sectors of the
+    colav-simulator port, fixed) or ``"colav"`` (the judge's
+    :func:`colav.colregs.encounters.classify` with the colav preset: head-on only within 13
+    deg of both bearings; ``none`` gets no COLREG term) [-]. Source: reference §3 /
+    docs/colregs.md."""
     min_target_speed: float = 0.25
     """Ships slower than this are static obstacles (VO, no COLREG) [m/s]. Source: psbmpc and
     Autosea obstacle speed test 0.25 m/s (reference §2.3)."""
@@ -192,6 +209,7 @@ class VOConfig:
         for name in ("head_on_width", "apparent_course"):
             check_range(own, name, getattr(self, name), 0.0, 180.0, unit="deg")
         check_range(own, "overtaking_angle", self.overtaking_angle, 90.0, 180.0, unit="deg")
+        check_choice(own, "classifier", self.classifier, ("kuwata", "colav"))
         check_range(own, "min_target_speed", self.min_target_speed, 0.0, 50.0, unit="m/s")
         check_range(own, "apparent_speed", self.apparent_speed, 0.0, 1.0)
         if self.speed_count < 2 and self.apparent_cost > 0:
@@ -270,6 +288,34 @@ def kuwata_situation(beta: float, alpha: float, dpsi: float, ts_speed: float,
 
 
 # -- the planner ------------------------------------------------------------------------------
+FLOOR_TOL = math.radians(2.0)
+"""The guidance may stray this far to port of a stand-on vessel's kept course before the
+planner holds that course [rad]: the judge's smallest detectable course change
+``course_md`` 2 deg (the LOS corrects by fractions of a degree on a straight path)."""
+
+FLOOR_OPEN = 50.0
+"""A port-side crosser holds the kept course until it no longer approaches and its range has
+opened this far beyond its smallest (a ship running alongside has no clear CPA) [m]. Source:
+``TurnAndReturn.open_margin`` (:mod:`colav.policies.scripted`)."""
+
+
+@dataclass
+class _Seen:
+    """What a planner remembers of one ship (by index)."""
+
+    label: str
+    kept: float
+    """Own course to keep for it [rad]: the heading when first seen, or the course held before
+    an avoidance then in progress."""
+    risky: bool
+    """A risk of collision (rule 7) when first seen."""
+    seen: float = 0.0
+    closest: float = math.inf
+    extremis: bool = False
+    engaged: bool = False
+    """Active in an avoidance and not yet past."""
+
+
 class VOPlanner:
     """Kuwata's COLREG velocity obstacles (see the module docstring); deterministic, numpy."""
 
@@ -285,13 +331,13 @@ class VOPlanner:
         self.offsets = np.radians(order)
         self.fractions = np.linspace(1.0, 0.0, c.speed_count) if c.speed_count > 1 \
             else np.ones(1)
+        self._preset = get_preset("colav")
         self.reset()
 
     def reset(self) -> None:
-        # ship -> (label, last seen [s], own heading when labelled [rad])
-        self._labels: dict[int, tuple[str, float, float]] = {}
-        self._extremis: set[int] = set()
+        self._ships: dict[int, _Seen] = {}     # by ship index
         self._avoid_course: float | None = None
+        self._apparent = False                  # an apparent give-way action was made
 
     def candidates(self, guidance_course: float, guidance_speed: float):
         """``(course (n,), speed (n,), velocity (n, 2))``: speeds slowest last, and at each
@@ -305,10 +351,8 @@ class VOPlanner:
     def plan(self, t: float, own: ShipState, traffic: Traffic, guidance_course: float,
              guidance_speed: float) -> Command:
         c = self.config
-        for i in [i for i, (_, t_last, _) in self._labels.items()
-                  if t - t_last > c.label_memory]:
-            del self._labels[i]      # not relevant for label_memory seconds: forget it
-            self._extremis.discard(i)
+        for i in [i for i, sh in self._ships.items() if t - sh.seen > c.label_memory]:
+            del self._ships[i]       # not seen for label_memory seconds: forget it
         if not len(traffic):
             return KEEP
         rel_ts = traffic.position - own.position           # p_TS - p_OS
@@ -328,7 +372,8 @@ class VOPlanner:
         t_cur, d_cur = hull_cpa(rel_ts, v_ts - v_own, half)
         t_ref, d_ref = hull_cpa(rel_ts, v_ts - v_ref, half)
         risk_cur = (t_cur > 0.0) & (t_cur <= c.t_max) & (d_cur <= c.d_min)
-        relevant = risk_cur | ((t_ref > 0.0) & (t_ref <= c.t_max) & (d_ref <= c.d_min))
+        risk_ref = (t_ref > 0.0) & (t_ref <= c.t_max) & (d_ref <= c.d_min)
+        relevant = risk_cur | risk_ref
 
         # situation labels with hysteresis: set from the own heading when a ship first comes
         # within detect_range (the judge's latch), kept while it stays there and after
@@ -336,40 +381,61 @@ class VOPlanner:
         ts_speed = np.hypot(v_ts[:, 0], v_ts[:, 1])
         ts_course = np.arctan2(v_ts[:, 1], v_ts[:, 0])
         beta, alpha = enc.bearings(rel_ts, psi_own, ts_course)
-        labels = []
+        held = psi_own if self._avoid_course is None else self._avoid_course
+        t_held, d_held = hull_cpa(rel_ts, v_ts - guidance_speed * np.array(
+            [math.cos(held), math.sin(held)]), half)
+        risk_held = (t_held > 0.0) & (t_held <= c.t_max) & (d_held <= c.d_min)
+        if self._avoid_course is not None:   # during an avoidance: until clear of its course
+            relevant = relevant | risk_held
+        labels, ships = [], []
         for j, i in enumerate(idx):
-            i = int(i)
-            lab, _, kept = self._labels.get(i, (None, t, psi_own))
-            lab = lab or kuwata_situation(
-                math.degrees(beta[j]), math.degrees(alpha[j]),
-                math.degrees(wrap_angle(ts_course[j] - psi_own)), float(ts_speed[j]), c)
-            self._labels[i] = (lab, t, kept)
-            labels.append(lab if relevant[j] else None)
+            sh = self._ships.get(int(i))
+            if sh is None:            # first seen: label, course to keep, rule 7
+                if c.classifier == "colav" and ts_speed[j] >= c.min_target_speed:
+                    lab = enc.classify(float(beta[j]), float(alpha[j]), own.speed,
+                                       float(ts_speed[j]), self._preset)
+                else:
+                    lab = kuwata_situation(
+                        math.degrees(beta[j]), math.degrees(alpha[j]),
+                        math.degrees(wrap_angle(ts_course[j] - psi_own)), float(ts_speed[j]),
+                        c)
+                sh = self._ships[int(i)] = _Seen(lab, kept=held,
+                                                 risky=bool(relevant[j] or risk_held[j]))
+            sh.seen, sh.closest = t, min(sh.closest, float(rng[j]))
+            if sh.engaged and t_cur[j] <= 0.0 and t_held[j] <= 0.0 and not risk_ref[j]:
+                sh.engaged = False    # past (on the current and the held course) and clear
+            ships.append(sh)
+            labels.append(sh.label if relevant[j] or sh.engaged else None)
         give_way = np.array([lab in enc.GIVE_WAY for lab in labels], bool)
         stand_on = np.array([lab in enc.STAND_ON for lab in labels], bool)
-        for j, i in enumerate(idx):   # rule 17(a)(ii): the give-way vessel is seen not to act
+        for j, sh in enumerate(ships):   # rule 17(a)(ii): the give-way vessel is seen not to act
             if stand_on[j] and rng[j] <= c.stand_on_range and risk_cur[j] \
                     and d_cur[j] < c.stand_on_dcpa:
-                self._extremis.add(int(i))
-        extremis = np.array([int(i) in self._extremis for i in idx], bool)
+                sh.extremis = True
+        extremis = np.array([sh.extremis for sh in ships], bool)
         near = rng <= c.act_range
         acting = (give_way & near).any()
-        active = relevant & near & (~stand_on | extremis | acting)
-        # rule 17(c): no course to port of the one held when a port-side crosser, still
-        # approaching, was labelled (the course a stand-on vessel keeps)
-        port_ships = [j for j, lab in enumerate(labels)
-                      if lab == enc.CROSSING_STAND_ON and t_cur[j] > 0.0]
-        floors = [self._labels[int(idx[j])][2] for j in port_ships]
+        engaged = np.array([sh.engaged for sh in ships], bool)
+        active = (relevant & near & (~stand_on | extremis | acting)) | engaged
+        for j in np.flatnonzero(active):
+            ships[j].engaged = True
+        # rule 17(c): no course to port of the one held when a port-side crosser that was a
+        # risk then was first seen, while it still approaches (the course a stand-on vessel
+        # keeps; the judge's reference course and rule-7 gate)
+        floors = [sh.kept for j, sh in enumerate(ships)
+                  if sh.label == enc.CROSSING_STAND_ON and sh.risky
+                  and (t_cur[j] > 0.0 or t_ref[j] > 0.0 or rng[j] < sh.closest + FLOOR_OPEN)]
         info = {"labels": self._label_info(idx, labels)}
         if not active.any():
             self._avoid_course = None
             lowest = max((wrap_angle(f - guidance_course) for f in floors), default=0.0)
-            if lowest > 0.0:      # the guidance turns to port of it: keep that course
+            if lowest > FLOOR_TOL:   # the guidance turns to port of it: keep that course
                 return Command(float(wrap_angle(guidance_course + lowest)), guidance_speed,
                                relative=False, info=info)
             return Command(0.0, 1.0, info=info)
         if self._avoid_course is None:   # the course held when the encounter began
             self._avoid_course = float(guidance_course)
+            self._apparent = False
         chi_n = self._avoid_course
         u_n = np.array([math.cos(chi_n), math.sin(chi_n)])
         v_nom = guidance_speed * u_n
@@ -386,10 +452,13 @@ class VOPlanner:
         cost = cost + c.colregs_cost * (v1 & give_way[a][None]).sum(1)
         for f in floors:
             cost = cost + c.port_cost * (wrap_angle(course - f) < -1e-9)
-        if acting and c.apparent_cost > 0:   # rule 8(b)
-            turned = np.abs(wrap_angle(course - chi_n)) >= math.radians(c.apparent_course) - 1e-9
-            slowed = speed <= (1.0 - c.apparent_speed) * guidance_speed + 1e-9
-            cost = cost + c.apparent_cost * ~(turned | slowed)
+        a_chi = math.radians(c.apparent_course) - math.radians(1.0)   # 1 deg of controller lag
+        a_u = (1.0 - c.apparent_speed) * guidance_speed + 1e-9
+        self._apparent = self._apparent or bool(   # made: the own course or speed shows it
+            acting and (abs(wrap_angle(own.course - chi_n)) >= a_chi or own.speed <= a_u))
+        apparent = (np.abs(wrap_angle(course - chi_n)) >= a_chi) | (speed <= a_u)
+        if acting and not self._apparent:     # rule 8(b), until an apparent action is made
+            cost = cost + c.apparent_cost * ~apparent
         dev = (vel - v_nom) / max(guidance_speed, 1e-6)
         along, cross = dev @ u_n, _cross(u_n, dev)
         cost = cost + c.weight * (c.along_weight * along * along + cross * cross)
