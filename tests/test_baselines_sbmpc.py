@@ -86,9 +86,9 @@ def _one_step(bearing_deg: float, flags: dict, chi_deg: float = 30.0):
 
 
 def test_one_step_cost_terms_against_hand_worked_values():
-    """R = (200/100)^4 / 10 = 1.6; C = 0.2 (10 + 5)^2 = 45; mu = 1 (head-on ship on the
-    starboard bow within d_close); tau = 1 (it was on the port bow at t0: H_0, not S_0);
-    cost = 45 x 1.6 + 10 + 20 = 102."""
+    """R = (200/100)^4 / 10 = 1.6; C = 0.2 (10 + 5)^2 = 45 (the relative speed 15 m/s is above
+    the 10 m/s floor); mu = 1 (head-on ship on the starboard bow within d_close); tau = 1 (it
+    was on the port bow at t0: H_0, not S_0); cost = 45 x 1.6 + 10 + 20 = 102."""
     c, args = _one_step(5.0, _flags(head_on=True, ahead=True))
     risk, weight, mu, tau = obstacle_terms(*args)
     assert risk[0, 0, 0] == pytest.approx(1.6, rel=1e-12)
@@ -108,6 +108,19 @@ def test_one_step_cost_terms_against_hand_worked_values():
     assert bool(obstacle_terms(*args)[3][0, 0, 0])
     c, args = _one_step(5.0, _flags(crossing=True, starboard=True), chi_deg=15.0)
     assert not obstacle_terms(*args)[3][0, 0, 0]
+    # a slower ship ahead on the same course (relative speed 10 - 7 = 3 m/s): C is floored
+    # at K_coll v_floor^2 = 0.2 x 10^2 = 20, not 0.2 x 3^2 = 1.8
+    c = SBMPCConfig()
+    slow = _traffic([(156.275 - 70.0, 0.0, 0.0, 7.0, 100.0)])  # 156.275 m ahead at t = 10 s
+    z = np.zeros((1, 1))
+    risk, weight, mu, tau = obstacle_terms(z, z.copy(), z.copy(), np.full((1, 1), 10.0),
+                                           np.array([10.0]), np.array([0.0]), OWN_L, slow,
+                                           _flags(), c)
+    assert weight[0, 0, 0] == pytest.approx(20.0) and risk[0, 0, 0] == pytest.approx(1.6)
+    unfloored = dataclasses.replace(c, min_relative_speed=0.0)
+    assert obstacle_terms(z, z.copy(), z.copy(), np.full((1, 1), 10.0), np.array([10.0]),
+                          np.array([0.0]), OWN_L, slow, _flags(), unfloored)[1][0, 0, 0] == \
+        pytest.approx(1.8)
     # outside d_safe: no risk at all (d = 250 m)
     c, args = _one_step(5.0, _flags())
     far = dataclasses.replace(c, d_safe=99.0)

@@ -19,10 +19,11 @@ on straight lines at their present velocity. The cost
     H(k) = \max_i \max_t \big[C_i R_i + \kappa \mu_i + \kappa_{TC} \tau_i\big]
            + G(k) + f(k) + g(k; k_{last})
 
-(:func:`behaviour_costs`) has the collision risk ``R = (d_safe/d)^q / t^p`` inside
+(:meth:`SBMPCPlanner.evaluate`) has the collision risk ``R = (d_safe/d)^q / t^p`` inside
 ``d_safe`` (``d`` the centre distance less half of both lengths), its weight
-``C = K_coll |v_OS - v_i|^2``, the COLREG indicator ``mu`` (a head-on or crossing ship on the
-own ship's starboard side within ``d_close``, the own ship not being overtaken), the
+``C = K_coll |v_OS - v_i|^2`` (the relative speed floored: a colav choice), the COLREG
+indicator ``mu`` (a head-on or crossing ship on the own ship's starboard side within
+``d_close``, the own ship not being overtaken), the
 transitional indicator ``tau`` (passing side switched against the situation at ``t0``), the
 grounding cost ``G`` on the scenario's land polygons, the deviation cost ``f`` and the
 change cost ``g`` (hysteresis on the previous choice). The behaviour of least cost is held
@@ -128,8 +129,13 @@ class SBMPCConfig:
     q: float = 4.0
     """Distance exponent of R [-]. Source: psbmpc, colav-sim, Autosea (all 4)."""
     k_coll: float = 0.2
-    """Collision cost weight K_coll, C = K_coll |v_OS - v_i|^2 [s^2/m^2]. Source: psbmpc
-    (own-ship tuning 0.2)."""
+    """Collision cost weight K_coll, C = K_coll max(|v_OS - v_i|, v_floor)^2 [s^2/m^2].
+    Source: psbmpc (own-ship tuning 0.2)."""
+    min_relative_speed: float = 10.0
+    """v_floor: the relative speed in C is at least this [m/s]. Source: colav choice (psbmpc:
+    none, 0): C ~ |v_OS - v_i|^2 makes a slow overtaking pass almost free, while a contact
+    or a near miss counts the same at any speed; tuned on the random suite
+    (docs/baselines.md §2.6)."""
 
     # -- COLREG and transitional indicators --------------------------------------------------
     phi_ah: float = 68.5
@@ -220,6 +226,8 @@ class SBMPCConfig:
         check_range(own, "p", self.p, 0.0, 10.0)
         check_range(own, "q", self.q, 0.0, 20.0)
         check_range(own, "k_coll", self.k_coll, 0.0, 1e6, unit="s^2/m^2")
+        check_range(own, "min_relative_speed", self.min_relative_speed, 0.0, 100.0,
+                    unit="m/s")
         for name in ("phi_ah", "phi_ot", "phi_ho", "phi_cr", "passed_angle"):
             check_range(own, name, getattr(self, name), 0.0, 180.0, unit="deg")
         check_range(own, "min_speed", self.min_speed, 0.0, 100.0, unit="m/s")
@@ -546,7 +554,8 @@ def obstacle_terms(ox, oy, ochi, ou, times, chi, own_length, traffic: Traffic, f
     vby = traffic.velocity[None, :, None, 1]
     sb = np.sqrt(vbx * vbx + vby * vby)
     risk = np.where(d <= c.d_safe, (c.d_safe / d) ** c.q / times ** c.p, 0.0)
-    weight = c.k_coll * ((vax - vbx) ** 2 + (vay - vby) ** 2)
+    weight = c.k_coll * np.maximum((vax - vbx) ** 2 + (vay - vby) ** 2,
+                                   c.min_relative_speed ** 2)
     t = _pair_tests(vax, vay, np.abs(u), ochi[:, None, :], vbx, vby, sb, dx, dy, dist, c)
     passed = (((t["behind_a"] & ~t["a_overtaken"]) | (t["behind_b"] & ~t["b_overtaken"]))
               & (d > c.d_safe))
@@ -568,7 +577,7 @@ def _obstacle_kernel(ox, oy, ca, sa, ou, tp, chi, tx, ty, tvx, tvy, tlen, flags,
                      prm, out):
     d_safe, d_close, d_floor, q, k_coll = prm[0], prm[1], prm[2], prm[3], prm[4]
     cos_ah, cos_ot, cos_ho, cos_cr, cos_pass = prm[5], prm[6], prm[7], prm[8], prm[9]
-    v_min, kappa, kappa_tc = prm[10], prm[11], prm[12]
+    v_min, kappa, kappa_tc, v2_floor = prm[10], prm[11], prm[12], prm[13]
     far = max(d_safe, d_close)
     nb, nt = ox.shape
     for i in range(tx.shape[0]):
@@ -600,7 +609,8 @@ def _obstacle_kernel(ox, oy, ca, sa, ou, tp, chi, tx, ty, tvx, tvy, tlen, flags,
                     if d <= d_safe:
                         r = d_safe / d
                         rq = r * r * r * r if q == 4.0 else r ** q
-                        cost += (k_coll * ((vax - vbx) ** 2 + (vay - vby) ** 2) * rq / tp[n, 1])
+                        v2 = max((vax - vbx) ** 2 + (vay - vby) ** 2, v2_floor)
+                        cost += k_coll * v2 * rq / tp[n, 1]
                     if d <= d_close and stbd:
                         s_a = abs(u)
                         dot = vax * vbx + vay * vby
@@ -633,7 +643,7 @@ def _kernel_parameters(c: SBMPCConfig) -> np.ndarray:
                      math.cos(math.radians(c.phi_ah)), math.cos(math.radians(c.phi_ot)),
                      math.cos(math.radians(c.phi_ho)), math.cos(math.radians(c.phi_cr)),
                      math.cos(math.radians(c.passed_angle)), c.min_speed, c.kappa,
-                     c.kappa_tc])
+                     c.kappa_tc, c.min_relative_speed ** 2])
 
 
 def obstacle_costs(ox, oy, ochi, ou, times, chi, own_length, traffic: Traffic, flags: dict,
