@@ -131,13 +131,14 @@ def test_deviation_and_change_costs_by_hand():
     c = SBMPCConfig()
     P, chi = np.array([1.0, 0.5, 0.0]), np.array([D(30), D(-15), 0.0])
     f, g = control_costs(P, chi, (1.0, 0.0), c)
-    # f = K_u |1 - P| + K_chi chi^2: 1.3 (pi/6)^2; 7.5 + 1.6 (pi/12)^2; 15
-    assert f == pytest.approx([1.3 * (math.pi / 6) ** 2, 7.5 + 1.6 * (math.pi / 12) ** 2, 15.0])
+    # f = K_u |1 - P| + K_chi chi^2: 1.3 (pi/6)^2; 2.5 + 1.6 (pi/12)^2; 5
+    # (K_u 5, K_du 2.5; K_chi 1.3 starboard / 1.6 port; K_dchi 0.9 / 1.2)
+    assert f == pytest.approx([1.3 * (math.pi / 6) ** 2, 2.5 + 1.6 * (math.pi / 12) ** 2, 5.0])
     # g = K_du |P - P_last| + K_dchi (chi - chi_last)^2, weight by the new offset's side
-    assert g == pytest.approx([0.9 * (math.pi / 6) ** 2, 3.0 + 1.2 * (math.pi / 12) ** 2, 6.0])
+    assert g == pytest.approx([0.9 * (math.pi / 6) ** 2, 1.25 + 1.2 * (math.pi / 12) ** 2, 2.5])
     f, g = control_costs(P, chi, (0.5, D(30)), c)
-    assert g == pytest.approx([3.0 + 0.0, 0.0 + 1.2 * (math.pi / 4) ** 2,
-                               3.0 + 1.2 * (math.pi / 6) ** 2])
+    assert g == pytest.approx([1.25 + 0.0, 0.0 + 1.2 * (math.pi / 4) ** 2,
+                               1.25 + 1.2 * (math.pi / 6) ** 2])
 
 
 def test_initial_flags_by_hand():
@@ -401,5 +402,7 @@ def test_sbmpc_own_ship_passes_clear_turning_starboard(suite, case_id):
     assert _first_turn(rec) > 0.0
     for v in verdicts:
         assert v.situation in (enc.HEAD_ON, enc.CROSSING_GIVE_WAY)
-        assert v.passing_side == "port" and v.crossed != "ahead"
+        if v.situation == enc.HEAD_ON:
+            assert v.passing_side == "port"  # rule 14: port to port
+        assert v.crossed != "ahead"  # rule 15: not ahead of a give-way crosser
         assert not v.hard_violation

@@ -160,10 +160,13 @@ class SBMPCConfig:
     """Weight of the transitional indicator tau [-]. Source: psbmpc (kappa_TC 20)."""
 
     # -- deviation and change (hysteresis) ---------------------------------------------------
-    k_u: float = 15.0
-    """Speed deviation weight, K_u |1 - P| [-]. Source: psbmpc."""
-    k_du: float = 6.0
-    """Speed change weight, K_du |P - P_last| [-]. Source: psbmpc."""
+    k_u: float = 5.0
+    """Speed deviation weight, K_u |1 - P| [-]. Source: colav tuning on the random suite
+    (docs/baselines.md §2.6), between psbmpc's 15 and colav-sim's 2.5: with 15 a give-way
+    ship near the starboard beam was crossed ahead of rather than slowed for."""
+    k_du: float = 2.5
+    """Speed change weight, K_du |P - P_last| [-]. Source: colav tuning as ``k_u``
+    (psbmpc 6, colav-sim 2)."""
     k_chi_starboard: float = 1.3
     """Course deviation weight for a starboard offset, K chi^2 (chi in rad) [1/rad^2]. Source:
     psbmpc (K_chi_strb)."""
