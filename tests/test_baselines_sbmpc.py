@@ -179,13 +179,11 @@ def _executed(chi_deg: float, factor: float, seconds: int = 151):
     """The own ship under PlannerPolicy with a fixed command on the real env: rows (t, x, y)."""
     from colav.suites import case_from_dict, make_case_env
 
-    case = case_from_dict({"suite": "t", "id": "one", "source": "test",
-                           "own": {"path": [[0.0, 0.0], [8000.0, 0.0]]},
-                           "targets": [{"x": 20000.0, "y": 20000.0, "course": 0.0,
-                                        "speed": 1.0}]})
-    env = make_case_env(case)
-    obs, _ = env.reset(seed=0)
+    far = {"x": 2e4, "y": 2e4, "course": 0.0, "speed": 1.0}  # one target, out of the way
+    env = make_case_env(case_from_dict(dict(suite="t", id="straight", source="test",
+                                            targets=[far], own={"path": [[0, 0], [8e3, 0]]})))
     pol = PlannerPolicy(_Fixed(Command(D(chi_deg), factor)))
+    obs, _ = env.reset(seed=0)
     pol.reset(env)
     rows = []
     for _ in range(seconds):
