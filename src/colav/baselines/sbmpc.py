@@ -295,10 +295,19 @@ class Route:
     def straight(cls, x: float, y: float, course: float, behind: float = 200.0,
                  ahead: float = 1e5) -> Route:
         """A straight leg through (x, y) along ``course`` [rad]: what a ship that holds a
-        course steers by (the guidance course is then the leg's direction)."""
+        course steers by (the guidance course is then the leg's direction). Built without
+        the general validation (one per plan of every planned ship)."""
+        if not (behind >= 0.0 and ahead >= 0.0 and behind + ahead > 0.0):
+            raise ValueError(f"a straight route needs behind, ahead >= 0, not both 0, got "
+                             f"{behind!r}, {ahead!r}")
         c, s = math.cos(course), math.sin(course)
-        xy = np.array([[x - behind * c, y - behind * s], [x + ahead * c, y + ahead * s]])
-        return cls(-behind, behind + ahead, xy)
+        route = object.__new__(cls)
+        for name, value in (("s0", -float(behind)), ("ds", float(behind + ahead)),
+                            ("xy", np.array([[x - behind * c, y - behind * s],
+                                             [x + ahead * c, y + ahead * s]])),
+                            ("tangents", np.array([[c, s], [c, s]]))):
+            object.__setattr__(route, name, value)
+        return route
 
     @classmethod
     def of_path(cls, path, s: float, length: float, behind: float = 100.0,
@@ -430,13 +439,6 @@ def predict_own(route: Route, x0: float, y0: float, psi0: float, r0: float, u0: 
     and speed ``u0``. Compiled with numba where colav's kernels are (:mod:`colav.kernels`);
     :func:`predict_own_numpy` is the reference.
     """
-    pairs = np.stack([np.asarray(chi_m, float), np.asarray(u_ref, float)], axis=1)
-    uniq, back = np.unique(pairs, axis=0, return_inverse=True)
-    back = back.reshape(-1)
-    if len(uniq) < len(pairs):  # behaviours that steer alike (every P = 0) predicted once
-        x, y, chi, u = predict_own(route, x0, y0, psi0, r0, u0, s_start, uniq[:, 0],
-                                   uniq[:, 1], config)
-        return x[back], y[back], chi[back], u[back]
     if not kernels.ENABLED:
         return predict_own_numpy(route, x0, y0, psi0, r0, u0, s_start, chi_m, u_ref, config)
     c = config
@@ -445,7 +447,7 @@ def predict_own(route: Route, x0: float, y0: float, psi0: float, r0: float, u0: 
     out = np.empty((4, len(chi_m), n))
     _predict_compiled(route.xy, route.tangents, float(route.s0), float(route.ds), float(x0),
                       float(y0), float(psi0), float(r0), float(u0), float(s_start),
-                      pairs[:, 0].copy(), pairs[:, 1].copy(), n, m, h,
+                      np.asarray(chi_m, float), np.asarray(u_ref, float), n, m, h,
                       float(c.lookahead), float(c.course_time_constant),
                       1.0 - math.exp(-h / c.rate_time_constant), float(c.turning_radius),
                       float(c.sideslip_time), float(c.speed_gain), float(c.top_speed),
@@ -755,6 +757,11 @@ class SBMPCPlanner:
         self.config = config or SBMPCConfig()
         self.speed_factors, self.offsets = behaviours(self.config)
         self.times = self.config.dt * np.arange(1, self.config.n_samples + 1)
+        # psbmpc: no offset at a standstill, so every P < 0.1 behaviour steers alike
+        steer = np.stack([np.where(self.speed_factors < 0.1, 0.0, self.offsets),
+                          self.speed_factors], axis=1)
+        uniq, back = np.unique(steer, axis=0, return_inverse=True)
+        self._steering = (uniq, back.reshape(-1))
         self.route = None
         self.yaw_rate = None
         self.last = (1.0, 0.0)
@@ -792,9 +799,10 @@ class SBMPCPlanner:
             route = Route.straight(own.x, own.y, guidance_course)
         psi0 = own.course if own.heading is None else own.heading
         P, chi = self.speed_factors, self.offsets
-        chi_m = np.where(P < 0.1, 0.0, chi)  # psbmpc: no offset at a standstill
-        own_xy = predict_own(route, own.x, own.y, psi0, float(yaw_rate), own.speed,
-                             route.project(own.x, own.y), chi_m, P * guidance_speed, c)
+        u, back = self._steering  # behaviours that steer alike (every P = 0) predicted once
+        pred = predict_own(route, own.x, own.y, psi0, float(yaw_rate), own.speed,
+                           route.project(own.x, own.y), u[:, 0], u[:, 1] * guidance_speed, c)
+        own_xy = tuple(a[back] for a in pred)
         tr = Traffic(traffic.position[sel], traffic.velocity[sel], traffic.length[sel],
                      traffic.beam[sel])
         fl = {key: v[sel] for key, v in flags.items()}
