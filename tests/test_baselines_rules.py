@@ -5,14 +5,18 @@ dynamics judged by the judge."""
 
 from __future__ import annotations
 
-import ast
-import dataclasses
-import inspect
 import math
-import re
 
 import numpy as np
 import pytest
+from test_baselines_vo import (
+    _crossing,
+    _mirror,
+    _own,
+    _traffic,
+    check_config_docs,
+    check_starboard_episode,
+)
 
 from colav.baselines import ShipState, Traffic
 from colav.baselines.rules import (
@@ -25,32 +29,6 @@ from colav.baselines.rules import (
 )
 from colav.colregs import encounters as enc
 from colav.config import ConfigError
-
-
-def _own(course_deg=0.0, speed=10.0, x=0.0, y=0.0, length=12.55, beam=2.9):
-    return ShipState(x, y, math.radians(course_deg), speed, length, beam)
-
-
-def _traffic(*ships):
-    """ships: (x, y, course [deg], speed, length, beam)."""
-    a = np.array(ships, float)
-    vel = a[:, 3:4] * np.stack([np.cos(np.radians(a[:, 2])), np.sin(np.radians(a[:, 2]))], -1)
-    return Traffic(a[:, :2].copy(), vel, a[:, 4].copy(), a[:, 5].copy())
-
-
-def _mirror(tr: Traffic) -> Traffic:
-    f = np.array([1.0, -1.0])
-    return Traffic(tr.position * f, tr.velocity * f, tr.length, tr.beam)
-
-
-def _crossing(bearing_deg, rng, meet_time, length=150.0, beam=24.0):
-    """A ship on a collision course meeting the own ship (north at 10 m/s) at (10 t_m, 0),
-    starting at range ``rng`` on ``bearing_deg``."""
-    b = math.radians(bearing_deg)
-    p = np.array([rng * math.cos(b), rng * math.sin(b)])
-    v = (np.array([10.0 * meet_time, 0.0]) - p) / meet_time
-    return _traffic((p[0], p[1], math.degrees(math.atan2(v[1], v[0])), float(np.hypot(*v)),
-                     length, beam))
 
 
 def _alteration(cmd):
@@ -253,16 +231,8 @@ def test_alteration_is_held_then_resumed_once_past_and_clear():
     assert p.modes == [WATCH] and cmd.relative and (cmd.course, cmd.speed) == (0.0, 1.0)
 
 
-def _field_docs(cls):
-    body = ast.parse(inspect.getsource(cls)).body[0].body
-    return {n.target.id: x.value.value for n, x in zip(body, body[1:])
-            if isinstance(n, ast.AnnAssign) and isinstance(x, ast.Expr)}
-
-
 def test_config_fields_have_unit_and_source_and_bad_values_name_the_field():
-    docs = _field_docs(RulesConfig)
-    for f in dataclasses.fields(RulesConfig):
-        assert re.search(r"\[[^\]]+\]", docs[f.name]) and "Source" in docs[f.name], f.name
+    check_config_docs(RulesConfig)
     with pytest.raises(ConfigError, match="RulesConfig.speed_factors"):
         RulesConfig(speed_factors=(0.5, 1.0))
     with pytest.raises(ConfigError, match="RulesConfig.max_alteration"):
@@ -271,15 +241,4 @@ def test_config_fields_have_unit_and_source_and_bad_values_name_the_field():
 
 @pytest.mark.parametrize("case_id", ["head_on", "crossing_starboard"])
 def test_episode_on_the_real_dynamics_turns_to_starboard(case_id):
-    """Thesis head-on and starboard crossing: no collision, and the judge sees a starboard
-    alteration and a compliant encounter."""
-    from colav.colregs.judge import judge_episode
-    from colav.evaluation.rollout import record_episode
-    from colav.suites import find_case, make_case_env
-
-    env = make_case_env(find_case("thesis", case_id))
-    rec = record_episode(env, RulesPolicy(), seed=0)
-    (v,) = judge_episode(rec)
-    assert not v.violations["collision"]
-    assert v.course_change_direction == "starboard"
-    assert v.compliant
+    check_starboard_episode(RulesPolicy(), case_id)

@@ -100,6 +100,7 @@ def test_situation_labels():
 
 
 def _own(course_deg=0.0, speed=10.0, x=0.0, y=0.0):
+    """The colav own ship (12.55 x 2.9 m) at (x, y) [m] on ``course_deg`` at ``speed``."""
     return ShipState(x, y, math.radians(course_deg), speed)
 
 
@@ -169,15 +170,15 @@ def test_mirror_head_on_turns_to_starboard_both_ways():
         assert math.degrees(cmd.course) >= 30.0 - 1e-9
 
 
-def _crossing(bearing_deg, rng, meet_time):
-    """A 10 m/s ship on a collision course meeting the own ship (north at 10 m/s) at
-    (10 t_m, 0): it starts at (rng cos b, rng sin b) [m]; returns the traffic."""
+def _crossing(bearing_deg, rng, meet_time, length=150.0, beam=24.0):
+    """A ship on a collision course meeting the own ship (north at 10 m/s) at (10 t_m, 0):
+    it starts at (rng cos b, rng sin b) [m]; returns the traffic."""
     b = math.radians(bearing_deg)
     p = np.array([rng * math.cos(b), rng * math.sin(b)])
     meet = np.array([10.0 * meet_time, 0.0])
     v = (meet - p) / meet_time
     course = math.degrees(math.atan2(v[1], v[0]))
-    return _traffic((p[0], p[1], course, float(np.hypot(*v)), 150.0, 24.0))
+    return _traffic((p[0], p[1], course, float(np.hypot(*v)), length, beam))
 
 
 def test_mirror_crossing_give_way_versus_stand_on():
@@ -226,33 +227,40 @@ def test_plan_is_deterministic_and_reset_forgets():
     assert (a.course, a.speed, a.relative) == (b.course, b.speed, b.relative)
 
 
-def _field_docs(cls):
+def check_config_docs(cls):
+    """Every field of the config ``cls`` has a docstring with a [unit] and a Source."""
     body = ast.parse(inspect.getsource(cls)).body[0].body
-    return {n.target.id: x.value.value for n, x in zip(body, body[1:])
+    docs = {n.target.id: x.value.value for n, x in zip(body, body[1:])
             if isinstance(n, ast.AnnAssign) and isinstance(x, ast.Expr)}
+    for f in dataclasses.fields(cls):
+        assert re.search(r"\[[^\]]+\]", docs[f.name]) and "Source" in docs[f.name], f.name
 
 
 def test_config_fields_have_unit_and_source_and_bad_values_name_the_field():
-    docs = _field_docs(VOConfig)
-    for f in dataclasses.fields(VOConfig):
-        assert re.search(r"\[[^\]]+\]", docs[f.name]) and "Source" in docs[f.name], f.name
+    check_config_docs(VOConfig)
     with pytest.raises(ConfigError, match="VOConfig.heading_step"):
         VOConfig(heading_step=0.0)
     with pytest.raises(ConfigError, match="VOConfig.overtaking_angle"):
         VOConfig(overtaking_angle=45.0)
+    with pytest.raises(ConfigError, match="VOConfig.classifier"):
+        VOConfig(classifier="judge")
 
 
-@pytest.mark.parametrize("case_id", ["head_on", "crossing_starboard"])
-def test_episode_on_the_real_dynamics_turns_to_starboard(case_id):
-    """Thesis head-on and starboard crossing: no collision, and the judge sees a starboard
-    alteration and a compliant encounter."""
+def check_starboard_episode(policy, case_id):
+    """Thesis ``case_id`` run by ``policy`` on the real dynamics: no collision, and the judge
+    sees a starboard alteration and a compliant encounter."""
     from colav.colregs.judge import judge_episode
     from colav.evaluation.rollout import record_episode
     from colav.suites import find_case, make_case_env
 
     env = make_case_env(find_case("thesis", case_id))
-    rec = record_episode(env, VOPolicy(), seed=0)
+    rec = record_episode(env, policy, seed=0)
     (v,) = judge_episode(rec)
     assert not v.violations["collision"]
     assert v.course_change_direction == "starboard"
     assert v.compliant
+
+
+@pytest.mark.parametrize("case_id", ["head_on", "crossing_starboard"])
+def test_episode_on_the_real_dynamics_turns_to_starboard(case_id):
+    check_starboard_episode(VOPolicy(), case_id)
