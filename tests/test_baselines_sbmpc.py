@@ -253,9 +253,9 @@ def _mirror(rows):
 
 
 SYMMETRIC = dataclasses.replace(SBMPCConfig(), k_chi_port=1.3, k_dchi_port=0.9, kappa=0.0,
-                                kappa_tc=0.0)
-"""SB-MPC with port weights equal to the starboard ones and no COLREG terms: mirror symmetric
-(except the tie rule, which prefers starboard)."""
+                                kappa_tc=0.0, colreg_roles=False)
+"""SB-MPC with port weights equal to the starboard ones, no COLREG terms and no role layer:
+mirror symmetric (except the tie rule, which prefers starboard)."""
 
 
 @pytest.mark.parametrize("rows", [

@@ -195,6 +195,65 @@ class SBMPCConfig:
     """Grounding evaluated at every ``land_step``-th sample [-]. Source: psbmpc
     (p_step_grounding 2)."""
 
+    # -- COLREG roles (colav extension, docs/baselines.md §2.9) ---------------------------------
+    colreg_roles: bool = True
+    """The COLREG role layer (:class:`RoleState`): roles latched per target from this bridge,
+    give-way behaviours restricted (no port turn in head-on and crossing, not ahead of a
+    starboard crosser, readily apparent, held until past and clear), stand-on ships keeping
+    course and speed until rule 17(a)(ii), no port turn towards a port crosser (17(c)).
+    False: the published-cost SB-MPC above, bit for bit. Source: colav extension of Johansen
+    et al. 2016 (rule-derived constraints on the behaviours, after Hagen et al. 2018, ICRA,
+    "MPC-based collision avoidance strategy for existing marine vessel guidance systems");
+    the thresholds are the judge's (colav preset, docs/colregs.md)."""
+    role_preset: str = "colav"
+    """Judge preset whose classification thresholds assign the roles [-]. Source:
+    :mod:`colav.colregs.presets` (as ``RulesConfig.preset``)."""
+    role_range: float = 3000.0
+    """A target's role is latched when it first comes within this centre range [m]. Source:
+    the judge's latch range r_stage2 (``RulesConfig.detect_range``)."""
+    act_range: float = 1500.0
+    """A give-way duty forces an action once the target is within this centre range [m].
+    Source: the judge's r_early (an action begun there is not late; ``RulesConfig.act_range``,
+    the 1.5 km sensor range)."""
+    risk_distance: float = 351.0
+    """Rule 7: a risk of collision is a no-action hull-to-hull passing distance below this [m]
+    ... Source: the judge's r_risk = 28 L (``RulesConfig.risk_distance``)."""
+    t_max: float = 1200.0
+    """... with the no-action TCPA in (0, t_max] [s]. Source: the judge's t_risk."""
+    clear_distance: float = 351.0
+    """Past and clear: TCPA <= 0 on the current velocity and the guidance velocity no longer
+    passes within this hull-to-hull distance in the future [m]. Source: colav, as
+    ``RulesPlanner`` (max(risk_distance, safe_distance)), so that duty and release cannot
+    alternate."""
+    min_alteration: float = 32.0
+    """A give-way behaviour is readily apparent when its predicted course turns at least this
+    far from the course at the plan (or ``P <= apparent_speed``) [deg]. Source: rule 8(b); the
+    judge's course_app 30 deg plus 2 deg for the prediction's error (a 30 deg LOS offset
+    turns the own ship only 23 deg at its peak, 45 deg 34 deg: the LOS takes back part of
+    it, docs/baselines.md §2.9)."""
+    apparent_speed: float = 0.5
+    """A speed factor at or below this is a readily apparent speed change [-]. Source: the
+    judge's speed_app_rel 0.5 (rule 8(b), 8(e))."""
+    stand_on_range: float = 1000.0
+    """A stand-on ship keeps course and speed until the give-way ship is within this centre
+    range ... [m]. Source: rule 17(a)(ii), the judge's r_stage3."""
+    stand_on_dcpa: float = 200.0
+    """... with a predicted hull-to-hull passing distance below this (it is not acting) [m].
+    Source: rule 17(a)(ii), the judge's r_pref."""
+    close_quarters: float = 300.0
+    """Inside this centre range any action is allowed (17(b)), and a port turn towards a port
+    crosser no longer breaks 17(c) [m]. Source: the judge's r_stage4."""
+    floor_tolerance: float = 3.0
+    """17(c): a behaviour whose predicted course goes more than this to port of the course
+    held when a risky port crosser's role was latched, while it approaches outside close
+    quarters, breaks the rule [deg]. Source: colav choice, below the judge's port-turn limit
+    of 5 deg."""
+    kappa_role: float = 1000.0
+    """Cost added per role constraint a behaviour breaks [-]. Source: colav choice: above the
+    other terms of any pass outside the near-miss distance (72 for a 100 m pass 10 s ahead,
+    §2.3; the deviation and change terms are below 15), below the risk term of an imminent
+    collision (C R >= 3200 at 10 m hull to hull 10 s ahead), so safety still wins."""
+
     def __post_init__(self):
         own = "SBMPCConfig"
         for name in ("course_offsets", "speed_factors"):
@@ -239,6 +298,24 @@ class SBMPCConfig:
             check_range(own, name, getattr(self, name), 0.0, 1e6)
         check_range(own, "d_land_safe", self.d_land_safe, 0.0, 1e5, unit="m")
         check_range(own, "land_step", self.land_step, 1, 1000, integer=True)
+        if not isinstance(self.colreg_roles, bool):
+            raise ConfigError(f"{own}.colreg_roles must be True or False, got "
+                              f"{self.colreg_roles!r}")
+        from colav.colregs.presets import get_preset
+
+        try:
+            get_preset(self.role_preset)
+        except (KeyError, ValueError) as e:
+            raise ConfigError(f"{own}.role_preset: {e}") from None
+        for name in ("role_range", "act_range", "stand_on_range"):
+            check_range(own, name, getattr(self, name), 0.0, 1e6, low_open=True, unit="m")
+        for name in ("risk_distance", "clear_distance", "stand_on_dcpa", "close_quarters"):
+            check_range(own, name, getattr(self, name), 0.0, 1e6, unit="m")
+        check_range(own, "t_max", self.t_max, 0.0, 1e6, low_open=True, unit="s")
+        check_range(own, "min_alteration", self.min_alteration, 0.0, 180.0, unit="deg")
+        check_range(own, "floor_tolerance", self.floor_tolerance, 0.0, 180.0, unit="deg")
+        check_range(own, "apparent_speed", self.apparent_speed, 0.0, 1.0)
+        check_range(own, "kappa_role", self.kappa_role, 0.0, 1e9)
 
     @property
     def n_samples(self) -> int:
@@ -685,6 +762,8 @@ class CostTerms:
     """f, ``(B,)``."""
     change: np.ndarray
     """g, ``(B,)``."""
+    roles: np.ndarray | None = None
+    """The role layer's penalty, ``(B,)`` (:meth:`RoleState.penalty`; None without it)."""
 
     @property
     def obstacle(self) -> np.ndarray:
@@ -695,8 +774,9 @@ class CostTerms:
 
     @property
     def total(self) -> np.ndarray:
-        """H, ``(B,)``."""
-        return self.obstacle + self.grounding + self.deviation + self.change
+        """H, ``(B,)`` (plus the role penalty where the role layer is on)."""
+        h = self.obstacle + self.grounding + self.deviation + self.change
+        return h if self.roles is None else h + self.roles
 
 
 def grounding_costs(x: np.ndarray, y: np.ndarray, times: np.ndarray, land, own_length: float,
@@ -735,6 +815,209 @@ def grounding_costs(x: np.ndarray, y: np.ndarray, times: np.ndarray, land, own_l
     return per_point.reshape(b, len(cols)).max(axis=1)
 
 
+# -- the COLREG role layer -------------------------------------------------------------------------
+class RoleState:
+    """The COLREG role layer of :class:`SBMPCPlanner` (``SBMPCConfig.colreg_roles``; a colav
+    extension of Johansen et al. 2016, docs/baselines.md §2.9). Per target, by its index in
+    the traffic picture (whose order is fixed for an episode):
+
+    1. **Role.** When the target first comes within ``role_range`` (centre range), its
+       situation is classified from this bridge by :func:`colav.colregs.encounters.classify`
+       with the thresholds of the judge preset ``role_preset`` (this ship's heading, the
+       target's course over ground) and latched, with the course to keep (the own course; the
+       guidance course while an alteration is held) and whether it is a risk of collision
+       then (rule 7: the no-action hull-to-hull passing distance below ``risk_distance`` with
+       the TCPA in ``(0, t_max]``, on the current, the guidance or the kept course's
+       velocity) -- what :class:`colav.baselines.rules.RulesPlanner` latches.
+    2. **Give-way** (head-on, crossing give-way, overtaking), with a duty (risk latched or
+       risk now on the guidance velocity) and the target within ``act_range``: keeping the
+       guidance and any behaviour that is not readily apparent (predicted course turn below
+       ``min_alteration``, speed factor above ``apparent_speed``) break a constraint; in
+       head-on and crossing so does a port offset (rules 14, 15 as the judge reads them), and
+       a behaviour whose prediction crosses a starboard crosser's course line ahead of it
+       (rule 15). The chosen action is **held** (no smaller offset on its side, no higher
+       speed) while any duty lasts: until the target is past and clear (TCPA <= 0 on the
+       current velocity, and the guidance no longer passes within ``clear_distance``).
+    3. **Stand-on** (crossing stand-on, being overtaken), with a risk latched or now: every
+       behaviour but keeping the guidance (P = 1, chi = 0) breaks a constraint until 17(a)(ii)
+       (within ``stand_on_range`` with the predicted hull-to-hull passing distance on the
+       current velocities below ``stand_on_dcpa``, the judge's reading; or within
+       ``close_quarters``), and not while this ship has a give-way duty (the judge excuses a
+       manoeuvre made for one). **17(c):** while a crossing stand-on target that was a risk
+       when latched approaches (TCPA > 0 on the current or guidance velocity, or its range
+       not yet :data:`~colav.baselines.vo.FLOOR_OPEN` beyond its smallest) outside close
+       quarters, a behaviour whose predicted course goes more than ``floor_tolerance`` to
+       port of the course kept, at a sample where the target is predicted still approaching
+       and outside close quarters, breaks a constraint.
+
+    Each constraint broken costs ``kappa_role`` (:meth:`penalty`), large against the
+    published terms of any pass outside the near-miss distance, small against an imminent
+    collision: the rules shape the choice, safety still decides it.
+    """
+
+    def __init__(self, config: SBMPCConfig):
+        from colav.colregs.presets import get_preset
+
+        self.config = config
+        self.preset = get_preset(config.role_preset)
+        self.reset()
+
+    def reset(self) -> None:
+        self.roles: list = []          # latched situation (None: not yet within role_range)
+        self.kept: list = []           # course to keep [rad]
+        self.risky: list = []          # rule 7 when latched
+        self.done: list = []           # past and clear
+        self.triggered: list = []      # 17(a)(ii) reached
+        self.closest: list = []        # smallest centre range so far [m]
+        self.held: tuple | None = None  # (P, chi) held for the give-way duties
+        self.info: dict = {}
+
+    def _resize(self, k: int) -> None:
+        if len(self.roles) != k:
+            self.roles, self.kept = [None] * k, [0.0] * k
+            self.risky, self.done, self.triggered = [False] * k, [False] * k, [False] * k
+            self.closest = [math.inf] * k
+            self.held = None
+
+    def update(self, own: ShipState, traffic: Traffic, guidance_course: float,
+               guidance_speed: float) -> None:
+        """Latch new roles and update the duties from the picture at this plan."""
+        from colav.baselines.vo import FLOOR_OPEN, hull_cpa
+        from colav.colregs import encounters as enc
+
+        c = self.config
+        k = len(traffic)
+        self._resize(k)
+        if not k:
+            self.held = None
+            self.duty = self.stand = np.zeros(0, bool)
+            self.floors = []
+            return
+        rel = traffic.position - own.position
+        rng = np.hypot(rel[:, 0], rel[:, 1])
+        v_ts = traffic.velocity
+        ts_speed = np.hypot(v_ts[:, 0], v_ts[:, 1])
+        half = 0.5 * (own.length + traffic.length)
+        v_ref = guidance_speed * np.array([math.cos(guidance_course),
+                                           math.sin(guidance_course)])
+        tc_ref, dh_ref = hull_cpa(rel, v_ts - v_ref, half)
+        tc_cur, dh_cur = hull_cpa(rel, v_ts - own.velocity, half)
+        psi = own.heading if own.heading is not None else own.course
+        beta, alpha = enc.bearings(rel, psi, traffic.heading)
+        risk_ref = (tc_ref > 0.0) & (tc_ref <= c.t_max) & (dh_ref < c.risk_distance)
+        risk_cur = (tc_cur > 0.0) & (tc_cur <= c.t_max) & (dh_cur < c.risk_distance)
+        for i in range(k):
+            if self.roles[i] is None and rng[i] <= c.role_range:
+                self.roles[i] = enc.classify(float(beta[i]), float(alpha[i]), own.speed,
+                                             float(ts_speed[i]), self.preset)
+                self.kept[i] = float(own.course if self.held is None else guidance_course)
+                vk = guidance_speed * np.array([math.cos(self.kept[i]),
+                                                math.sin(self.kept[i])])
+                tk, dk = hull_cpa(rel[i], v_ts[i] - vk, half[i])
+                self.risky[i] = bool(risk_cur[i] or risk_ref[i]
+                                     or (0.0 < tk <= c.t_max and dk < c.risk_distance))
+            if self.roles[i] is None or self.done[i]:
+                continue
+            if tc_cur[i] <= 0.0 and not (tc_ref[i] > 0.0 and dh_ref[i] < c.clear_distance):
+                self.done[i] = True                                  # past and clear
+            elif rng[i] <= c.close_quarters or (rng[i] <= c.stand_on_range and tc_cur[i] > 0.0
+                                                 and dh_cur[i] < c.stand_on_dcpa):
+                self.triggered[i] = True                             # 17(a)(ii), 17(b)
+        self.closest = [min(a, float(b)) for a, b in zip(self.closest, rng)]
+        roles = self.roles
+        live = np.array([r is not None and not d for r, d in zip(roles, self.done)], bool)
+        give = np.array([r in enc.GIVE_WAY for r in roles], bool)
+        standing = np.array([r in enc.STAND_ON for r in roles], bool)
+        risky = np.array(self.risky, bool)
+        self.duty = live & give & (risky | risk_ref) & (rng <= c.act_range)
+        if not self.duty.any():
+            self.held = None
+        self.stand = (live & standing & (risky | risk_cur) & ~np.array(self.triggered, bool)
+                      & (not self.duty.any()))
+        self.floors = [i for i in range(k) if roles[i] == enc.CROSSING_STAND_ON
+                       and self.risky[i] and not self.done[i] and rng[i] > c.close_quarters
+                       and (tc_cur[i] > 0.0 or tc_ref[i] > 0.0
+                            or rng[i] < self.closest[i] + FLOOR_OPEN)]
+        self.info = {"roles": list(roles), "duty": self.duty.tolist(),
+                     "stand_on": self.stand.tolist(), "floors": list(self.floors),
+                     "held": self.held}
+
+    def penalty(self, own: ShipState, traffic: Traffic, speed: np.ndarray, chi: np.ndarray,
+                pred: tuple, times: np.ndarray) -> np.ndarray:
+        """``kappa_role`` times the number of role constraints each behaviour breaks, ``(B,)``
+        (``speed``, ``chi`` the behaviours' factors and steered offsets; ``pred`` the own-ship
+        predictions ``(x, y, chi, u)``, each ``(B, N)``; ``traffic`` the full picture)."""
+        from colav.colregs import encounters as enc
+
+        c = self.config
+        b = len(speed)
+        broken = np.zeros(b)
+        if not len(self.roles):
+            return broken
+        keep = (speed >= 1.0) & (chi == 0.0)
+        ox, oy, ochi, ou = pred
+        if self.duty.any():
+            turn = np.abs((ochi - own.course + math.pi) % TWO_PI - math.pi).max(axis=1)
+            apparent = (turn >= math.radians(c.min_alteration) - 1e-9) | \
+                (speed <= c.apparent_speed + 1e-9)
+            broken += ~apparent
+            duty_roles = {self.roles[i] for i in np.flatnonzero(self.duty)}
+            if duty_roles & {enc.HEAD_ON, enc.CROSSING_GIVE_WAY}:
+                broken += chi < 0.0                                   # rules 14, 15
+            for i in np.flatnonzero(self.duty):
+                if self.roles[i] == enc.CROSSING_GIVE_WAY:
+                    broken += self._crosses_ahead(traffic, i, ox, oy, times, own)
+            if self.held is not None:
+                p_h, chi_h = self.held
+                side = math.copysign(1.0, chi_h)
+                ok = (speed <= p_h + 1e-9) & ((chi_h == 0.0) | (side * chi >= abs(chi_h) - 1e-9)
+                                               | (speed == 0.0))
+                broken += ~ok
+        if self.stand.any():
+            broken += ~keep                                           # 17(a)(i)
+        for i in self.floors:                                         # 17(c)
+            tx = traffic.position[i, 0] + traffic.velocity[i, 0] * times
+            ty = traffic.position[i, 1] + traffic.velocity[i, 1] * times
+            rx, ry = tx[None] - ox, ty[None] - oy
+            wx = traffic.velocity[i, 0] - ou * np.cos(ochi)
+            wy = traffic.velocity[i, 1] - ou * np.sin(ochi)
+            near = (rx * wx + ry * wy < 0.0) & (rx * rx + ry * ry > c.close_quarters ** 2)
+            port = (ochi - self.kept[i] + math.pi) % TWO_PI - math.pi \
+                < -math.radians(c.floor_tolerance)
+            broken += (near & port).any(axis=1)
+        return c.kappa_role * broken
+
+    @staticmethod
+    def _crosses_ahead(traffic: Traffic, i: int, ox, oy, times, own: ShipState) -> np.ndarray:
+        """Does each behaviour's prediction cross target ``i``'s course line ahead of its
+        centre? (The own ship's side of the line, from ``t0`` over the samples, changes sign
+        where, interpolated, it is ahead of the target's centre: the judge's "crossed ahead"
+        on the target's heading line.)"""
+        vx, vy = traffic.velocity[i]
+        s = math.hypot(vx, vy)
+        b = ox.shape[0]
+        if s < 1e-9:
+            return np.zeros(b, bool)
+        ux, uy = vx / s, vy / s
+        x0, y0 = traffic.position[i]
+        rx = np.concatenate([np.full((b, 1), own.x - x0), ox - (x0 + vx * times)[None]], 1)
+        ry = np.concatenate([np.full((b, 1), own.y - y0), oy - (y0 + vy * times)[None]], 1)
+        lat = ux * ry - uy * rx
+        along = ux * rx + uy * ry
+        l0, l1 = lat[:, :-1], lat[:, 1:]
+        flip = (l0 > 0.0) != (l1 > 0.0)
+        w = np.where(flip, l0 / np.where(flip, l0 - l1, 1.0), 0.0)
+        at = along[:, :-1] + w * (along[:, 1:] - along[:, :-1])
+        return (flip & (at > 0.0)).any(axis=1)
+
+    def chosen(self, speed: float, chi: float) -> None:
+        """Record the chosen behaviour: held while a give-way duty lasts."""
+        if len(self.roles) and self.duty.any():
+            if self.held is not None or not (speed >= 1.0 and chi == 0.0):
+                self.held = (float(speed), float(chi))
+        self.info["held"] = self.held
+
+
 # -- the planner ---------------------------------------------------------------------------------
 class SBMPCPlanner:
     """SB-MPC (see the module docstring) as a :class:`~colav.baselines.base.Planner`.
@@ -762,6 +1045,8 @@ class SBMPCPlanner:
                           self.speed_factors], axis=1)
         uniq, back = np.unique(steer, axis=0, return_inverse=True)
         self._steering = (uniq, back.reshape(-1))
+        self._steered = np.where(self.speed_factors < 0.1, 0.0, self.offsets)
+        self.roles = RoleState(self.config) if self.config.colreg_roles else None
         self.route = None
         self.yaw_rate = None
         self.last = (1.0, 0.0)
@@ -770,6 +1055,8 @@ class SBMPCPlanner:
     def reset(self) -> None:
         self.last = (1.0, 0.0)
         self.last_evaluation: Evaluation | None = None
+        if self.roles is not None:
+            self.roles.reset()
 
     def _land_near(self, own: ShipState, land) -> bool:
         if land is None or not len(land):
@@ -784,6 +1071,8 @@ class SBMPCPlanner:
         """Every behaviour's prediction and cost against the previous choice, or None where
         the planner is inactive (see the class docstring)."""
         c = self.config
+        if self.roles is not None:
+            self.roles.update(own, traffic, guidance_course, guidance_speed)
         if len(traffic):
             flags = initial_flags(own, traffic, c)
             sel = flags["d"] <= c.d_relevant
@@ -791,7 +1080,9 @@ class SBMPCPlanner:
         else:
             flags, sel, targets_active = {}, np.zeros(0, bool), False
         land_near = self._land_near(own, traffic.land)
-        if not (targets_active or land_near):
+        duties = self.roles is not None and bool(self.roles.duty.any() or self.roles.stand.any()
+                                                 or self.roles.floors)
+        if not (targets_active or land_near or duties):
             return None
         if callable(route):
             route = route()
@@ -808,11 +1099,17 @@ class SBMPCPlanner:
         fl = {key: v[sel] for key, v in flags.items()}
         per_target = (obstacle_costs(*own_xy, self.times, chi, own.length, tr, fl, c)
                       if len(tr) else np.zeros((len(P), 0)))
+        if self.roles is not None and self.roles.stand.any():
+            # 17(a)(i): a stand-on ship expects the give-way ship to act; its straight-line
+            # prediction is not what it must avoid until 17(a)(ii)
+            per_target = np.where(self.roles.stand[sel][None, :], 0.0, per_target)
         ground = (grounding_costs(own_xy[0], own_xy[1], self.times, traffic.land, own.length,
                                   c) if land_near else np.zeros(len(P)))
         f, g = control_costs(P, chi, self.last, c)
+        role = (None if self.roles is None else
+                self.roles.penalty(own, traffic, P, self._steered, own_xy, self.times))
         return Evaluation(own_xy, tr, fl, np.flatnonzero(sel), CostTerms(per_target, ground,
-                                                                          f, g))
+                                                                          f, g, role))
 
     def plan(self, t: float, own: ShipState, traffic: Traffic, guidance_course: float,
              guidance_speed: float, route=None, yaw_rate: float | None = None) -> Command:
@@ -824,6 +1121,8 @@ class SBMPCPlanner:
         self.last_evaluation = ev
         if ev is None:
             self.last = (1.0, 0.0)
+            if self.roles is not None:
+                self.roles.held = None
             return Command(0.0, 1.0, info={"active": False})
         total = ev.terms.total
         best = int(np.argmin(total))
@@ -831,8 +1130,11 @@ class SBMPCPlanner:
         if p_best == 0.0:  # psbmpc: no course offset at a standstill
             chi_best = 0.0
         self.last = (p_best, chi_best)
-        return Command(chi_best, p_best, info={"active": True, "cost": float(total[best]),
-                                               "keep_cost": float(total[0])})
+        info = {"active": True, "cost": float(total[best]), "keep_cost": float(total[0])}
+        if self.roles is not None:
+            self.roles.chosen(p_best, chi_best)
+            info["roles"] = dict(self.roles.info)
+        return Command(chi_best, p_best, info=info)
 
 
 @dataclass
