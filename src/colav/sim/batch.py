@@ -125,6 +125,8 @@ class BatchSim:
         self.svalid = np.zeros((n, 0), bool)
         self.nships = np.zeros(n, np.intp)
         self.obj_ships = np.zeros(n, bool)
+        self.held = np.zeros(n, bool)
+        """Members whose ship rows the caller sets every step (:meth:`hold_ship_rows`)."""
         self.pos = np.zeros((n, 0, 2))
         self.vel = np.zeros((n, 0, 2))
         self.verts = np.zeros((n, 0, 5, 2))
@@ -216,6 +218,24 @@ class BatchSim:
             self.rad[i, :k] = ships.radius
             self._copy_ships(i, ships)
 
+    def hold_ship_rows(self, pos: np.ndarray, vel: np.ndarray, verts: np.ndarray,
+                       radius: np.ndarray | None = None) -> None:
+        """Every member's target-ship rows from arrays in one call: positions ``(n, k, 2)``,
+        velocities over ground ``(n, k, 2)`` and hull vertices ``(n, k, 5, 2)`` (row ``j`` of
+        member ``i`` is its ``j``-th target ship). With ``radius`` ``(n, k)`` (the bounding
+        radii; give it when the layout is new, e.g. after loading the members' worlds) the
+        members get exactly ``k`` ships each, held like :meth:`set_ships`' ships, and
+        :meth:`advance` no longer copies them from the members' worlds: the caller sets them
+        again after every :meth:`advance` (what :mod:`colav.multi` does, its vessels being each
+        other's target ships). A later :meth:`load_world` of a member releases it."""
+        k = pos.shape[1]
+        if radius is not None:
+            for i in range(self.n):
+                self._ship_rows(i, k, True)
+            self.rad[:, :k] = radius
+            self.held[:] = True
+        self.pos[:, :k], self.vel[:, :k], self.verts[:, :k] = pos, vel, verts
+
     def _pack_circles(self, i: int, c) -> None:
         k = len(c)
         if k > self.cc.shape[1]:
@@ -245,6 +265,7 @@ class BatchSim:
         self.svalid[i, :k] = True
         self.nships[i] = k
         self.obj_ships[i] = obj
+        self.held[i] = False
         self._tracks.clear(i)
 
     def _pack_ships(self, i: int, w) -> None:
@@ -300,7 +321,7 @@ class BatchSim:
         self.X = new
         self.time += cfg.step_dt
         self.steps += 1
-        for i in np.flatnonzero(self.obj_ships):
+        for i in np.flatnonzero(self.obj_ships & ~self.held):
             w = self.worlds[i]
             w.own = self._packed[i][0] = self.state(i)
             w.time = float(self.time[i])

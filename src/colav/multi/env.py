@@ -1,0 +1,127 @@
+"""The PettingZoo ``ParallelEnv`` of :mod:`colav.multi` (needs the ``multi`` extra).
+
+:class:`ColavParallelEnv` is the dict API over :class:`colav.multi.core.MultiShipCore`: agents
+are the learner seats ``"ship_<k>"`` (seat order); each has the single-agent observation and
+action spaces (:class:`colav.envs.colav_env.ColavEnv`). See docs/multi.md.
+"""
+
+from __future__ import annotations
+
+import functools
+from typing import Any
+
+import numpy as np
+
+try:
+    from pettingzoo import ParallelEnv
+except ImportError as exc:  # pragma: no cover - exercised without the extra only
+    raise ImportError("colav.multi needs PettingZoo: pip install -e \".[multi]\" (or pip "
+                      "install 'pettingzoo>=1.24')") from exc
+
+from colav.multi.core import MultiShipCore
+
+_SCALARS = ("collision", "reached_goal", "progress", "cross_track_error", "goal_distance",
+            "time")
+
+
+class ColavParallelEnv(ParallelEnv):
+    """Multi-ship colav as a PettingZoo ``ParallelEnv`` (keyword arguments: those of
+    :class:`~colav.multi.core.MultiShipCore`).
+
+    ``step(actions)`` needs one action for every live agent (``self.agents``); a missing or
+    unknown key, an agent that has ended, or an action of the wrong shape, not finite or
+    outside ``[-1, 1]^2`` raises ``ValueError`` naming the agent, before anything moves.
+    ``infos[agent]`` holds the single env's step entries (``collision``, ``reached_goal``,
+    ``progress``, ``cross_track_error``, ``goal_distance``, ``time``, ``reward_terms``) and, in
+    the step at which the agent leaves, ``verdicts``: its judge verdicts against every other
+    vessel. ``reset(options=...)`` ignores the options (PettingZoo's API test passes some).
+    """
+
+    metadata = {"name": "colav_multi_v0", "render_modes": [], "is_parallelizable": True}
+
+    def __init__(self, **config: Any):
+        self.core = MultiShipCore(**config)
+        self.possible_agents = self.core.agent_names
+        self.agents: list[str] = []
+        self._index = {a: k for k, a in enumerate(self.possible_agents)}
+        self.render_mode = None
+        c = self.core
+        self._obs_spaces = {a: type(c.observation_space)(c.observation_space.low,
+                                                         c.observation_space.high,
+                                                         dtype=np.float32)
+                            for a in self.possible_agents}
+        self._act_spaces = {a: type(c.action_space)(-1.0, 1.0, (2,), dtype=np.float32)
+                            for a in self.possible_agents}
+
+    @functools.lru_cache(maxsize=None)  # noqa: B019 - PettingZoo's advice: the same object
+    def observation_space(self, agent):
+        return self._space(self._obs_spaces, agent)
+
+    @functools.lru_cache(maxsize=None)  # noqa: B019
+    def action_space(self, agent):
+        return self._space(self._act_spaces, agent)
+
+    def _space(self, spaces, agent):
+        try:
+            return spaces[agent]
+        except KeyError:
+            raise KeyError(f"unknown agent {agent!r}; agents: "
+                           f"{', '.join(self.possible_agents)}") from None
+
+    def reset(self, seed: int | None = None, options: dict | None = None):
+        obs, info = self.core.reset(seed)
+        self.agents = list(self.possible_agents)
+        return ({a: obs[k] for k, a in enumerate(self.agents)},
+                {a: _agent_info(info, k) for k, a in enumerate(self.agents)})
+
+    def step(self, actions: dict):
+        if not self.agents:
+            raise RuntimeError("the episode has ended (no live agents); call reset()")
+        live = self.agents
+        if not isinstance(actions, dict):
+            raise ValueError(f"actions must be a dict agent -> action, got "
+                             f"{type(actions).__name__}")
+        for key in actions:
+            if key not in self._index:
+                raise ValueError(f"unknown agent {key!r} in actions; agents: "
+                                 f"{', '.join(self.possible_agents)}")
+            if key not in live:
+                raise ValueError(f"agent {key!r} has ended; it takes no action")
+        a = np.zeros((len(self.possible_agents), 2))
+        for name in live:
+            if name not in actions:
+                raise ValueError(f"agent {name!r} has no action (every live agent needs one)")
+            v = np.asarray(actions[name], np.float64)
+            if v.shape != (2,):
+                raise ValueError(f"agent {name!r}: action must have shape (2,), got "
+                                 f"{v.shape}")
+            a[self._index[name]] = v
+        obs, rew, term, trunc, info = self.core.step_arrays(a)
+        idx = [self._index[n] for n in live]
+        out = ({n: obs[k] for n, k in zip(live, idx)},
+               {n: float(rew[k]) for n, k in zip(live, idx)},
+               {n: bool(term[k]) for n, k in zip(live, idx)},
+               {n: bool(trunc[k]) for n, k in zip(live, idx)},
+               {n: _agent_info(info, k) for n, k in zip(live, idx)})
+        self.agents = [n for n, k in zip(live, idx) if not (term[k] or trunc[k])]
+        return out
+
+    def render(self):
+        return None
+
+    def close(self):
+        self.core.template.close()
+
+    def state(self) -> np.ndarray:
+        """Every vessel's x, y [m], heading [rad] and velocity over ground [m/s] ``(V, 5)``."""
+        c = self.core
+        return np.column_stack([c.P, c.H, c.Vel])
+
+
+def _agent_info(info: dict, k: int) -> dict:
+    out = {key: (bool(info[key][k]) if info[key].dtype == bool else float(info[key][k]))
+           for key in _SCALARS}
+    out["reward_terms"] = {key: float(v[k]) for key, v in info["reward_terms"].items()}
+    if info["verdicts"][k] is not None:
+        out["verdicts"] = info["verdicts"][k]
+    return out
