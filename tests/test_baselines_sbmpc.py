@@ -404,3 +404,161 @@ def test_sbmpc_own_ship_passes_clear_turning_starboard(suite, case_id):
             assert v.passing_side == "port"  # rule 14: port to port
         assert v.crossed != "ahead"  # rule 15: not ahead of a give-way crosser
         assert not v.hard_violation
+
+
+# -- the COLREG role layer (SBMPCConfig.colreg_roles) ----------------------------------------------
+PUBLISHED = dataclasses.replace(SBMPCConfig(), colreg_roles=False)
+"""The published-cost SB-MPC (the role layer off)."""
+
+
+def _broken(planner) -> dict:
+    """Role constraints each behaviour of the last plan breaks, by (P, offset [deg])."""
+    ev = planner.last_evaluation
+    k = planner.config.kappa_role
+    return {(float(p), round(math.degrees(c))): int(round(r / k))
+            for p, c, r in zip(planner.speed_factors, planner.offsets, ev.terms.roles)}
+
+
+def test_role_layer_off_is_the_published_cost():
+    """colreg_roles=False: no role state, no role term, H the sum of the published terms and
+    the choice its argmin, on a scene where the layer changes the choice (a port crosser on a
+    collision course 1.4 km away: the published cost avoids it, the stand-on ship keeps)."""
+    x0, y0 = 1100.0 - 8.0 * 110.0 * math.cos(D(60)), -8.0 * 110.0 * math.sin(D(60))
+    rows = [(x0, y0, 60.0, 8.0, 150.0)]
+    off, p_off = _plan(rows, SBMPCPlanner(PUBLISHED))
+    t = p_off.last_evaluation.terms
+    assert p_off.roles is None and t.roles is None and "roles" not in off.info
+    assert np.array_equal(t.total, t.obstacle + t.grounding + t.deviation + t.change)
+    best = int(np.argmin(t.total))
+    assert (off.speed, off.course) == (p_off.speed_factors[best],
+                                       0.0 if p_off.speed_factors[best] == 0.0
+                                       else p_off.offsets[best])
+    assert (off.course, off.speed) != (0.0, 1.0)       # the published cost avoids
+    on, p_on = _plan(rows)
+    assert (on.course, on.speed) == (0.0, 1.0)         # rule 17(a)(i): keep
+    assert on.info["roles"]["roles"] == ["crossing_stand_on"]
+
+
+def test_head_on_give_way_constraints_by_hand():
+    """A head-on ship dead ahead, 1400 m, on a collision course (TCPA 87.5 s): a give-way duty.
+    Broken per behaviour: keeping (not apparent) 1; +15 and +30 deg 1 each (the predicted peak
+    turns 11 and 23 deg, below 32); +45 deg (34 deg) none; half speed (apparent) none; a port
+    offset 1, and 2 where it is also not apparent; a stop steers straight: none."""
+    cmd, planner = _plan([(1400.0, 0.0, 180.0, 6.0, 150.0)])
+    n = _broken(planner)
+    assert planner.roles.roles == ["head_on"] and planner.roles.duty.tolist() == [True]
+    assert n[(1.0, 0)] == 1 and n[(0.5, 0)] == 0 and n[(0.0, 0)] == 0
+    assert n[(1.0, 15)] == 1 and n[(1.0, 30)] == 1 and n[(1.0, 45)] == 0 and n[(1.0, 90)] == 0
+    assert n[(1.0, -45)] == 1 and n[(1.0, -15)] == 2 and n[(0.5, -15)] == 1
+    assert n[(0.0, -60)] == 0
+    assert cmd.course > 0.0 or cmd.speed <= 0.5
+    assert planner.roles.held == (cmd.speed, cmd.course)
+
+
+def test_crossing_ahead_of_a_starboard_crosser_by_hand():
+    """Own ship north from the origin; a crosser at (1000, 500) heading west at 5 m/s crosses
+    the own track at x = 1000 at t = 100 s. At 12 m/s the own ship is there at 83.3 s, 83 m
+    ahead of the crosser's centre (crossed ahead); at 8 m/s at 125 s, 125 m astern of it."""
+    from colav.baselines.sbmpc import RoleState
+
+    tr = _traffic([(1000.0, 500.0, -90.0, 5.0, 100.0)])
+    times = np.arange(1.0, 151.0)
+    own = ShipState(0.0, 0.0, 0.0, 10.0)
+    ox = np.stack([12.0 * times, 8.0 * times, 10.0 * times])
+    oy = np.zeros_like(ox)
+    oy[1] = 3.0 * times    # drifting east: at x = 1000 (t = 125 s) 375 m behind it, astern
+    oy[2] = -3.0 * times   # drifting west: at x = 1000 (t = 100 s) y = -300, 300 m ahead
+    got = RoleState._crosses_ahead(tr, 0, ox, oy, times, own)
+    assert got.tolist() == [True, False, True]
+    oy[2] = 3.0 * times    # drifting east: y = +300 when the crosser is at y = 0, astern
+    assert not RoleState._crosses_ahead(tr, 0, ox, oy, times, own)[2]
+
+
+def test_starboard_crosser_is_passed_astern_and_the_mirrored_port_crosser_stood_on():
+    """Give way to a starboard crosser (rule 15): a starboard offset or a speed cut, and the
+    prediction does not cross ahead of it. The mirrored scene is a port crosser (rule 17): the
+    mirrored choice would be a port turn; the stand-on ship keeps course and speed."""
+    from colav.baselines.sbmpc import RoleState
+
+    rows = [(1000.0, 700.0, -100.0, 6.0, 150.0)]
+    cmd, planner = _plan(rows)
+    assert planner.roles.roles == ["crossing_give_way"]
+    assert cmd.course >= 0.0 and (cmd.course >= D(45) or cmd.speed <= 0.5)
+    ev = planner.last_evaluation
+    best = int(np.argmin(ev.terms.total))
+    ahead = RoleState._crosses_ahead(_traffic(rows), 0, ev.own[0], ev.own[1], planner.times,
+                                     ShipState(0.0, 0.0, 0.0, 10.0))
+    assert not ahead[best] and ahead[0]          # keeping would cross ahead of it
+    mirrored, mp = _plan(_mirror(rows))
+    assert mp.roles.roles == ["crossing_stand_on"]
+    assert (mirrored.course, mirrored.speed) == (0.0, 1.0)
+
+
+def test_port_crosser_keep_until_17a_ii_then_no_port_turn():
+    """A port crosser on a collision course (both at (1000, 0) after 100 s): at 1.4 km the
+    stand-on ship keeps course and speed whatever its straight-line prediction says. Inside
+    1 km (the give-way ship has not acted: predicted passing distance 0 < 200 m) it may act:
+    never by a course to port of the one kept (17(c)); every such behaviour breaks the floor."""
+    def rows(t):  # the crosser t seconds before the meeting
+        return [(1000.0 - 8.0 * t * math.cos(D(60)), -8.0 * t * math.sin(D(60)), 60.0, 8.0,
+                 150.0)]
+
+    planner = SBMPCPlanner()
+    far = planner.plan(0.0, ShipState(-400.0, 0.0, 0.0, 10.0), _traffic(rows(140.0)), 0.0,
+                       10.0)
+    assert (far.course, far.speed) == (0.0, 1.0) and planner.roles.stand.tolist() == [True]
+    near = planner.plan(5.0, ShipState(400.0, 0.0, 0.0, 10.0), _traffic(rows(60.0)), 0.0, 10.0)
+    assert planner.roles.triggered == [True] and planner.roles.floors == [0]
+    assert near.course >= 0.0 and (near.course, near.speed) != (0.0, 1.0)
+    n = _broken(planner)
+    assert all(n[(1.0, d)] >= 1 for d in (-90, -60, -30, -15))
+    ev = planner.last_evaluation
+    best = int(np.argmin(ev.terms.total))
+    assert np.degrees(ev.own[2][best]).min() > -3.0
+
+
+def test_overtaken_ship_keeps_course_and_speed():
+    """A faster ship closing from astern (14 m/s against 10, 40 m to starboard of the track,
+    1200 m away: TCPA 300 s, outside 1 km): being overtaken, the own ship keeps (rule
+    17(a)(i), rule 13 puts the duty on the overtaker); at 800 m, inside 1 km with a predicted
+    hull-to-hull passing distance of 40 - 81 < 200 m, 17(a)(ii) has come."""
+    cmd, planner = _plan([(-1200.0, 40.0, 0.0, 14.0, 150.0)])
+    assert planner.roles.roles == ["overtaken"] and planner.roles.stand.tolist() == [True]
+    assert (cmd.course, cmd.speed) == (0.0, 1.0)
+    planner.plan(30.0, ShipState(0.0, 0.0, 0.0, 10.0),
+                 _traffic([(-800.0, 40.0, 0.0, 14.0, 150.0)]), 0.0, 10.0)
+    assert planner.roles.triggered == [True] and planner.roles.stand.tolist() == [False]
+
+
+def test_give_way_action_is_held_until_past_and_clear():
+    """After the first give-way choice, a smaller offset on its side, the other side or a
+    higher speed breaks the hold; once the ship is past (TCPA < 0) and the guidance clear of
+    it, the duty and the hold end."""
+    planner = SBMPCPlanner()
+    first, _ = _plan([(1400.0, 0.0, 180.0, 6.0, 150.0)], planner)
+    p_h, chi_h = planner.roles.held
+    assert chi_h > 0.0 or p_h < 1.0
+    planner.plan(5.0, ShipState(0.0, 0.0, 0.0, 10.0),
+                 _traffic([(1320.0, 0.0, 180.0, 6.0, 150.0)]), 0.0, 10.0)
+    n = _broken(planner)
+    for (p, d), k in n.items():
+        smaller = (p > p_h) or (chi_h > 0.0 and p > 0.0 and D(d) < chi_h - 1e-9)
+        if smaller:
+            assert k >= 1, (p, d)
+    # the ship is past: astern, opening, 400 m to port of the track
+    planner.plan(100.0, ShipState(0.0, 0.0, 0.0, 10.0),
+                 _traffic([(-300.0, -400.0, 180.0, 6.0, 150.0)]), 0.0, 10.0)
+    assert planner.roles.done == [True] and planner.roles.held is None
+
+
+@pytest.mark.parametrize("rows", [
+    [(1400.0, 60.0, 178.0, 6.0, 150.0)],                                   # head-on
+    [(1400.0, -60.0, 182.0, 6.0, 150.0)],
+])
+def test_head_on_mirrored_is_still_passed_to_starboard(rows):
+    """The rules are asymmetric in head-on: the scene and its mirror are both passed by a
+    starboard turn (or an apparent slowing), never the mirrored port turn."""
+    for scene in (rows, _mirror(rows)):
+        cmd, planner = _plan(scene)
+        assert planner.roles.roles == ["head_on"]
+        assert cmd.course > 0.0 or (cmd.course == 0.0 and cmd.speed <= 0.5)

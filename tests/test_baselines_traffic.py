@@ -629,13 +629,16 @@ def test_two_sbmpc_ships_pass_clear(encounter):
         assert not v.violations["near_miss"] and not tv.violations["near_miss"]
 
 
-@pytest.mark.xfail(reason="measured (docs/baselines.md §5): a target SB-MPC does not turn in "
-                          "a head-on meeting the own SB-MPC has already cleared, and the own "
-                          "SB-MPC gives way by a port turn when crossing and overtaking",
-                   strict=False)
-@pytest.mark.parametrize("encounter", list(_MEETINGS))
+@pytest.mark.parametrize("encounter", [*_MEETINGS, "crossing_port"])
 def test_two_sbmpc_ships_comply(encounter):
+    """Own ship SBMPCPolicy, target "sbmpc", both with the COLREG role layer
+    (SBMPCConfig.colreg_roles): both bridges compliant with no hard violation -- in head-on
+    both make an apparent starboard alteration (rule 14), the give-way ship passes astern of
+    the starboard crosser without a port turn (15), the stand-on ship keeps course and speed
+    and turns no port (17), the overtaker acts early (13). docs/baselines.md §5.4."""
     sbmpc = pytest.importorskip("colav.baselines.sbmpc")
+    situations = {**_MEETINGS, "crossing_port": ("crossing_stand_on", "crossing_give_way")}
     for rec, v, tv in _two_ships(sbmpc.SBMPCPolicy(), "sbmpc", encounter, [0, 1]):
+        assert (v.situation, tv.situation) == situations[encounter]
         assert v.compliant and not v.hard_violation, (v.colreg_score, v.violations)
         assert tv.compliant and not tv.hard_violation, (tv.colreg_score, tv.violations)
