@@ -370,7 +370,8 @@ class MultiShipCore:
             self.frozen[:, ended] = sim.X[:, ended]
             self.frozen[3:, ended] = 0.0
             sim.X[3:, ended] = 0.0
-            self._vessels(t)  # the stopped ships' zero velocity, for the record
+            self._vessels(t)  # the stopped ships' zero velocity, for the record and rows
+            self._place()
         if self._hist is not None:
             h = self._hist
             h[0].append(t)

@@ -173,7 +173,7 @@ def world_scene(world, hull_length: float, hull_beam: float,
             tcpa = max(-float(rel @ vrel) / vv, 0.0) if vv > 1e-12 else 0.0
             meet = speed * tcpa
             path = Path(np.array([p, p + d * (meet + after_meeting)]))
-        state = VesselState(float(p[0]), float(p[1]), heading, speed, 0.0, 0.0)
+        state = VesselState(float(p[0]), float(p[1]), wrap_angle(heading), speed, 0.0, 0.0)
         vessels.append(Vessel(f"ship_{k + 1}", state, hull_length, hull_beam, path, track,
                               (float(ships.lengths[k]), float(ships.beams[k]))))
     return Scene(vessels, world.circles, world.polygons, t0, map_name)
