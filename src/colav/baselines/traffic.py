@@ -186,6 +186,8 @@ class TargetShipInfo:
     """Speed-change limit [m/s^2]."""
     replan_interval: float
     """Seconds between two plans [s]."""
+    max_speed: float = math.nan
+    """Highest guidance speed of any of its legs [m/s] (NaN: ``speed``)."""
     leg: Any = field(default=None, compare=False, repr=False)
     """``leg()`` -> ``(x, y, course, length)`` of the guidance leg the ship follows now (its
     start line, or the current leg of its timed track; length inf for the last)."""
@@ -201,6 +203,33 @@ class _Leg:
         s, j = self.ships, self.j
         ax, ay, _, _, alpha, ln, _ = s._legs[j][s._leg[j]]
         return ax, ay, alpha, ln
+
+    def ahead(self, reach: float, max_turn: float = math.radians(120.0)) -> np.ndarray:
+        """The guidance polyline the ship follows from the start of its current leg: that leg
+        and the next ones, until ``reach`` metres past the current leg's start are covered
+        (the last leg extended); it ends at a vertex where the track turns by more than
+        ``max_turn`` (a shuttle's quay: the ship turns back there). Points ``(m, 2)``."""
+        s, j = self.ships, self.j
+        legs, i = s._legs[j], int(s._leg[j])
+        ax, ay, dx, dy, alpha, ln, _ = legs[i]
+        pts = [(ax, ay)]
+        done = 0.0
+        while True:
+            if not math.isfinite(ln) or done + ln >= reach:
+                step = max(reach - done, 1.0)
+                pts.append((ax + step * dx, ay + step * dy))
+                break
+            pts.append((ax + ln * dx, ay + ln * dy))
+            done += ln
+            i += 1
+            if i >= len(legs):
+                break
+            nx, ny, ndx, ndy, nalpha, nln, _ = legs[i]
+            turn = abs((nalpha - alpha + math.pi) % TWO_PI - math.pi)
+            if turn > max_turn:
+                break
+            ax, ay, dx, dy, alpha, ln = nx, ny, ndx, ndy, nalpha, nln
+        return np.array(pts, float)
 
 
 # -- the configuration -------------------------------------------------------------------------
@@ -275,6 +304,8 @@ class PlannedTargetShips(TargetShips):
             behaviours = [behaviours] * n
         if len(behaviours) != n:
             raise ConfigError(f"PlannedTargetShips: {len(behaviours)} behaviours for {n} ships")
+        self.behaviour_specs: list = list(behaviours)
+        """The behaviours as given (names, specs or planner objects), one per ship."""
         self.behaviours: list[str] = []
         self.planners: list = [None] * n
         for k, b in enumerate(behaviours):
@@ -381,7 +412,8 @@ class PlannedTargetShips(TargetShips):
         rate = self._max_rate
         return TargetShipInfo(
             index=int(k), length=float(self.lengths[k]), beam=float(self.beams[k]),
-            speed=float(u0), lookahead=float(self._lookahead[j]),
+            speed=float(u0), max_speed=float(max(lg[6] for lg in self._legs[j])),
+            lookahead=float(self._lookahead[j]),
             course_time_constant=cfg.course_time_constant,
             speed_time_constant=cfg.speed_time_constant,
             turning_radius=max(float(self._turn_radius[j]), u0 / rate), max_turn_rate=rate,
@@ -628,7 +660,16 @@ class SBMPCTargetPlanner:
     ``"sbmpc"``): its own-ship prediction is set to the target's kinematics (look-ahead,
     course time constant, turning radius, speed response of :class:`TargetShipInfo`; no rate
     lag, no sideslip) and its route to the ship's current guidance leg, so that it predicts
-    the motion the ship will really make; and its behaviours are the course offsets at the
+    the motion the ship will really make. The speed: a target ship's speed follows its command
+    as a first-order lag (``T_U``) with no controller in between, so the prediction has
+    ``speed_gain = 0`` (SB-MPC's surge command is then ``u_ref / top_speed``, and its surge
+    relaxes to ``u_ref`` with ``surge_time_constant = T_U``: the target's own law) and
+    ``top_speed`` = the highest leg speed (a reference at ``top_speed`` is full thrust there,
+    so a lower one would cap a faster later leg). The one difference left is the target's
+    speed-change limit ``a_max``, which SB-MPC's model has no term for; it binds only for a
+    speed step above ``a_max T_U`` (0.72 m/s for a 100 m ship at 6 m/s), which with the one
+    speed factor happens only where a timed track changes speed. Its behaviours are the course
+    offsets at the
     guidance speed only (``speed_factors = (1,)``): a ship that needs many minutes to change
     speed (the IMO stopping bound) avoids by course, and a speed factor it cannot reach in the
     encounter would be a choice it does not carry out. Where ``SBMPCPlanner`` has its own
@@ -649,10 +690,11 @@ class SBMPCTargetPlanner:
         from colav.baselines.sbmpc import SBMPCConfig, SBMPCPlanner
 
         names = {f.name for f in dataclasses.fields(SBMPCConfig)}
+        top = max(info.speed, info.max_speed if math.isfinite(info.max_speed) else 0.0, 0.1)
         want = {"lookahead": info.lookahead, "course_time_constant": info.course_time_constant,
                 "rate_time_constant": 1e-3, "turning_radius": info.turning_radius,
                 "sideslip_time": 0.0, "surge_time_constant": info.speed_time_constant,
-                "top_speed": max(info.speed, 0.1), "speed_factors": (1.0,)}
+                "top_speed": top, "speed_gain": 0.0, "speed_factors": (1.0,)}
         self.config = dataclasses.replace(SBMPCConfig(), **{k: v for k, v in want.items()
                                                             if k in names})
         self.inner = SBMPCPlanner(self.config)
@@ -664,16 +706,46 @@ class SBMPCTargetPlanner:
     def plan(self, t, own, traffic, guidance_course, guidance_speed):
         from colav.baselines.sbmpc import Route
 
-        if self.info.leg is not None and hasattr(self.inner, "route"):
-            x, y, course, length = self.info.leg()
-            self.inner.route = Route.straight(x, y, course, behind=1.0,
-                                              ahead=min(length, 1e5))
+        leg = self.info.leg
+        if leg is not None and hasattr(self.inner, "route"):
+            x, y, course, length = leg()
+            if not math.isfinite(length):  # a straight ship, or the last leg of a track
+                self.inner.route = Route.straight(x, y, course, behind=1.0, ahead=1e5)
+            else:  # the legs ahead, as the ship's LOS will follow them
+                self.inner.route = _polyline_route(Route, leg.ahead(self._reach))
         return self.inner.plan(t, own, traffic, guidance_course, guidance_speed)
+
+    @property
+    def _reach(self) -> float:
+        c = self.config
+        return c.top_speed * c.horizon * 1.2 + c.lookahead + 100.0
 
     def __getattr__(self, name):  # last_terms and the like
         if name == "inner":
             raise AttributeError(name)
         return getattr(self.inner, name)
+
+
+def _polyline_route(route_cls, pts: np.ndarray, ds: float = 10.0):
+    """A :class:`colav.baselines.sbmpc.Route` sampled every ``ds`` metres along the polyline
+    ``pts`` (held at its end beyond it, 1 m of the first segment behind its start)."""
+    seg = np.hypot(*np.diff(pts, axis=0).T)
+    keep = np.r_[True, seg > 1e-9]
+    pts = pts[keep]
+    if len(pts) < 2:
+        raise ValueError("a target ship's route needs two distinct points")
+    cum = np.r_[0.0, np.cumsum(np.hypot(*np.diff(pts, axis=0).T))]
+    s = np.r_[-1.0, np.arange(0.0, cum[-1], ds), cum[-1]]
+    s = s[np.r_[True, np.diff(s) > 1e-9]]
+    t0 = (pts[1] - pts[0]) / cum[1]
+    xy = np.column_stack([np.interp(s, cum, pts[:, 0]), np.interp(s, cum, pts[:, 1])])
+    xy[0] = pts[0] - t0  # 1 m behind the start, on the first segment's line
+    # uniform spacing: resample once more on a grid of ds from -1 (the last point may be closer)
+    n = int(math.ceil((cum[-1] + 1.0) / ds)) + 1
+    g = -1.0 + ds * np.arange(n)
+    gx = np.interp(g, s, xy[:, 0])
+    gy = np.interp(g, s, xy[:, 1])
+    return route_cls(-1.0, ds, np.column_stack([gx, gy]))
 
 
 class VOTargetPlanner:

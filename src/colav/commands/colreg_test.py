@@ -22,6 +22,33 @@ def scenario_list(text: str) -> str:
     return ",".join(names)
 
 
+TS_BEHAVIOURS = {
+    "none": "constant velocity (the thesis)",
+    "colreg": "the old fixed 30 deg starboard rule (ReactiveTargetShips)",
+    "rules": "the rule-following state machine (colav.baselines.rules)",
+    "sbmpc": "scenario-based MPC, course offsets (colav.baselines.sbmpc)",
+    "vo": "velocity obstacles, courses only (colav.baselines.vo)",
+}
+"""``--ts-behaviour`` names and what they do (besides a ``module:Class`` planner)."""
+
+
+def ts_behaviour_list(text: str) -> str | tuple[str, ...]:
+    """``--ts-behaviour`` value: one behaviour for every target ship, or a comma list with one
+    per target ship (the COLREG encounters have one ship each, so a list of one); each a
+    :data:`TS_BEHAVIOURS` name or a ``module:Class`` planner."""
+    names = [s.strip() for s in text.split(",")]
+    valid = f"{', '.join(TS_BEHAVIOURS)} or a 'module:Class' planner"
+    bad = [s for s in names if s not in TS_BEHAVIOURS
+           and not (":" in s and all(p.strip() for p in s.split(":", 1)))]
+    if bad:
+        raise argparse.ArgumentTypeError(f"unknown target-ship behaviours {bad}; valid: {valid}")
+    if len(names) != 1:
+        raise argparse.ArgumentTypeError(
+            f"{len(names)} behaviours given ({text!r}), but every COLREG encounter has one "
+            f"target ship: give one name ({valid})")
+    return names[0]
+
+
 def _run(args) -> int:
     from colav.evaluation.colreg_harness import run_colreg_tests
 
@@ -61,8 +88,14 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--seed", type=int, default=0, help="seed of the first episode (0)")
     p.add_argument("--preset", default="colav", choices=sorted(PRESETS),
                    help="judge threshold preset (colav)")
-    p.add_argument("--ts-behaviour", default="none", choices=["none", "colreg"],
-                   help="target ships: constant velocity (none, thesis) or rule-based (colreg)")
+    p.add_argument("--ts-behaviour", default="none", type=ts_behaviour_list,
+                   metavar="NAME[,NAME...]",
+                   help="target-ship behaviour, one per target ship (comma list; the "
+                        "encounters have one ship each): "
+                        + "; ".join(f"{k}: {v}" for k, v in TS_BEHAVIOURS.items())
+                        + "; or module:Class, a planner class. Planned ships (rules, sbmpc, vo) "
+                        "see every vessel AIS-like and judge from their own bridge "
+                        "(docs/baselines.md §5) (default none)")
     p.add_argument("--variation", type=float, default=None,
                    help="half-width of the bearing and course variation [deg] (scenario default)")
     p.add_argument("--out", default=None, help="output directory (tables, CSV, figures)")

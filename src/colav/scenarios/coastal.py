@@ -27,7 +27,8 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from colav.config import check_bool, check_interval, check_range, override
+from colav.baselines.traffic import check_behaviours, plan_traffic, planner_factory
+from colav.config import ConfigError, check_bool, check_interval, check_range, override
 from colav.data.traffic import load_traffic_model
 from colav.dynamics.cybership2 import VesselState
 from colav.scenarios.lanes import _lane_geometry, _region, _timed_track
@@ -97,6 +98,13 @@ class CoastalConfig:
     horizon: float | None = None
     """Time the target-ship tracks cover [s]; None: max(max_episode_steps, 4000) x step_dt.
     Source: colav choice (ferries shuttle until then)."""
+    ts_behaviour: str | tuple[str, ...] = "none"
+    """Target-ship behaviour [-]: "none" (the synthetic ships sail their timed lane tracks),
+    or a planner steering each ship from its own bridge along its track, seeing the other
+    vessels and the area's land (:class:`colav.baselines.traffic.PlannedTargetShips`):
+    "rules", "sbmpc", "vo" or a "module:Class" planner; one name for every ship, or a list
+    with one name per ship in the order drawn, as long as the most ships an episode can have
+    (an episode with fewer uses the first entries). Source: colav choice (issue [2.5])."""
 
     def __post_init__(self):
         own = "CoastalConfig"
@@ -115,6 +123,8 @@ class CoastalConfig:
         check_range(own, "min_start_distance", self.min_start_distance, 0.0, unit="m")
         check_range(own, "horizon", self.horizon, 0.0, 1e6, low_open=True, unit="s",
                     optional=True)
+        object.__setattr__(self, "ts_behaviour",
+                           check_behaviours(own, "ts_behaviour", self.ts_behaviour))
 
 
 class CoastalScenario:
@@ -166,6 +176,33 @@ class CoastalScenario:
         self._lanes = (_lane_geometry(self.map_name, self.lanes, self.max_half_length)
                        if self.traffic and self.lanes else {})
         self._crossings = {name: self._lane_crossing(c) for name, (c, _) in self._lanes.items()}
+        self.last_params: dict = {}
+        self.ts_behaviours = self._check_behaviours(cfg.ts_behaviour)
+
+    @property
+    def max_ships(self) -> int:
+        """The most target ships an episode can have [-]."""
+        return int(self.n_range[1]) if self.traffic and self.lanes else 0
+
+    def _check_behaviours(self, tb) -> list[str] | None:
+        """``ts_behaviour`` as one name per possible ship (None: every ship scripted)."""
+        names = [tb] if isinstance(tb, str) else list(tb)
+        if all(b == "none" for b in names):
+            return None
+        n = self.max_ships
+        if n == 0:
+            raise ConfigError(f"CoastalConfig.ts_behaviour {tb!r} needs target ships, but "
+                              f"{self.name} has none here (traffic=False, n_ships (0, 0) or no "
+                              "lanes)")
+        if not isinstance(tb, str) and len(tb) != n:
+            raise ConfigError(f"CoastalConfig.ts_behaviour lists {len(tb)} behaviours; "
+                              f"{self.name} episodes have up to {n} target ships: give one "
+                              f"name, or exactly {n} (in the order drawn; an episode with "
+                              "fewer ships uses the first)")
+        for k, b in enumerate(names):
+            if b != "none":
+                planner_factory(b, k)  # a missing planner is an error now, not at reset
+        return [tb] * n if isinstance(tb, str) else list(tb)
 
     # -- geometry helpers --------------------------------------------------------------------------
     def _lane_crossing(self, centre):
@@ -192,8 +229,16 @@ class CoastalScenario:
         psi0 = (psi0 + math.pi) % (2 * math.pi) - math.pi
         own = VesselState(x0, y0, psi0, 0.0, 0.0, 0.0)
         ships = self._traffic(rng, x0, y0) if self.traffic else TargetShips.empty()
-        return World(path=path, own=own, hull_length=cfg.vessel.hull_length,
-                     hull_beam=cfg.vessel.hull_beam, polygons=self.region.land, ships=ships)
+        world = World(path=path, own=own, hull_length=cfg.vessel.hull_length,
+                      hull_beam=cfg.vessel.hull_beam, polygons=self.region.land, ships=ships)
+        self.last_params = {}
+        if self.ts_behaviours is not None and len(ships):
+            # no random draw: the same seed gives the same traffic, now steered by planners
+            # whose picture includes the area's land (world.polygons)
+            names = self.ts_behaviours[:len(ships)]
+            plan_traffic(world, names)
+            self.last_params = {"ts_behaviour": names}
+        return world
 
     def _traffic(self, rng, x0, y0) -> TargetShips:
         lo, hi = self.n_range
@@ -269,6 +314,14 @@ class OrlandAgdenesScenario(CoastalScenario):
     max_episode_steps = 4000
     map_name = "agdenes"
     path_clearance = 100.0
+
+    @property
+    def max_ships(self) -> int:
+        """The most target ships an episode can have: the lane traffic and the overtaking
+        pair [-]."""
+        base = super().max_ships
+        pair = self.traffic_model.overtaking_pair
+        return base + 2 if self.traffic and pair and pair.get("probability", 0) > 0 else base
 
     def _traffic(self, rng, x0, y0) -> TargetShips:
         base = super()._traffic(rng, x0, y0)

@@ -25,6 +25,7 @@ reactive with probability ``reactive_share`` -- steered from its own bridge by a
 from ``behaviour_mix`` (:class:`colav.baselines.traffic.PlannedTargetShips`) -- in the
 encounter episodes and on the training sea (where it overrides ``TrafficConfig``). The
 behaviours are drawn after the geometry, so a seed gives the same scene with or without them.
+Or one fixed behaviour for every target ship (``ts_behaviour``, no draw at all).
 
 All randomness comes from the RNG passed to ``build`` (the env's ``reset(seed)``), so the same
 seed gives the same episode. The evaluation harnesses never use this scenario: the training
@@ -38,7 +39,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from colav.baselines.traffic import check_mix, draw_behaviours, plan_traffic
+from colav.baselines.traffic import check_behaviours, check_mix, draw_behaviours, plan_traffic
 from colav.config import ConfigError, check_interval, check_range, override
 from colav.scenarios.encounters import MIN_START_RANGE, SPECS, EncounterScenario
 from colav.scenarios.random_sea import MovingObstaclesScenario
@@ -81,6 +82,13 @@ class CurriculumConfig:
     behaviour_mix: dict[str, float] = field(default_factory=lambda: {"rules": 1.0})
     """Weights of the reactive ships' behaviours over "rules", "sbmpc", "vo" [-] (normalised;
     used when reactive_share is set). Source: colav choice, as TrafficConfig.behaviour_mix."""
+    ts_behaviour: str = "none"
+    """One fixed behaviour for every target ship of every episode instead of a drawn mix [-]:
+    "none" (the components' own traffic), "rules", "sbmpc", "vo" or a "module:Class" planner
+    (colav.baselines.traffic.PlannedTargetShips), given to the encounter's target and (as
+    TrafficConfig.ts_behaviour) to the training sea; one name only, since the components have
+    different numbers of ships; not with reactive_share. Source: colav choice (issue
+    [2.5])."""
 
     def __post_init__(self):
         own = "CurriculumConfig"
@@ -104,6 +112,10 @@ class CurriculumConfig:
         check_range(own, "reactive_share", self.reactive_share, 0.0, 1.0, optional=True)
         object.__setattr__(self, "behaviour_mix",
                            check_mix(own, "behaviour_mix", self.behaviour_mix))
+        check_behaviours(own, "ts_behaviour", self.ts_behaviour)
+        if self.ts_behaviour != "none" and self.reactive_share is not None:
+            raise ConfigError(f"{own}: give either reactive_share (a drawn behaviour mix) or "
+                              f"ts_behaviour (one fixed behaviour), not both")
 
 
 COMPONENTS = ("moving_obstacles", *SPECS)
@@ -116,7 +128,8 @@ class CurriculumScenario:
     Options (the env's ``scenario_options``, strict): the fields of :class:`CurriculumConfig`,
     ``weights`` ({component: probability}, normalised; unknown names raise an error listing
     the valid ones), ``variation`` [deg], ``speed_variation`` [-], ``start_range`` ((low, high)
-    [m], low >= 1500), ``reactive_share`` and ``behaviour_mix`` (mixed traffic). The
+    [m], low >= 1500), ``reactive_share`` and ``behaviour_mix`` (mixed traffic) or
+    ``ts_behaviour`` (one fixed behaviour for every target ship). The
     training-sea component reads ``EnvConfig.traffic`` (its reactive share and mix replaced by
     these when ``reactive_share`` is set).
     """
@@ -142,6 +155,9 @@ class CurriculumScenario:
         self.behaviour_mix = dict(cfg.behaviour_mix)
         sea = {} if cfg.reactive_share is None else {"reactive_share": cfg.reactive_share,
                                                        "behaviour_mix": self.behaviour_mix}
+        self.ts_behaviour = cfg.ts_behaviour
+        if self.ts_behaviour != "none":
+            sea["ts_behaviour"] = self.ts_behaviour
         self.sea = MovingObstaclesScenario(env_config, **sea)
         self.last_params: dict = {}
 
@@ -160,7 +176,8 @@ class CurriculumScenario:
                                course_variation=self.variation,
                                speed_variation=self.speed_variation,
                                path_angle=float(rng.uniform(-180.0, 180.0)),
-                               start_range=float(rng.uniform(*self.start_range)))
+                               start_range=float(rng.uniform(*self.start_range)),
+                               ts_behaviour=self.ts_behaviour)
         world = sc.build(rng, cfg)
         self.last_params = {"component": comp, **sc.last_params}
         if self.reactive_share:  # drawn after the geometry: the same seed, the same encounter

@@ -48,7 +48,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from colav.baselines.traffic import check_behaviour, plan_traffic, planner_factory
+from colav.baselines.traffic import check_behaviours, plan_traffic, planner_factory
 from colav.colregs import encounters as enc
 from colav.colregs.cpa import cpa, straight_line_clearance
 from colav.colregs.presets import get_preset
@@ -271,11 +271,12 @@ class EncounterConfig:
     curriculum draws it uniformly)."""
     mirror: bool = False
     """Swap port and starboard (negate bearing and course) [-]. Source: colav choice."""
-    ts_behaviour: str = "none"
+    ts_behaviour: str | tuple[str, ...] = "none"
     """TS behaviour [-]: "none" (constant velocity, the thesis assumption), "colreg"
     (:class:`ReactiveTargetShips`, the simple 30 deg rule), or a planner steering the TS from
     its own bridge (:class:`colav.baselines.traffic.PlannedTargetShips`): "rules", "sbmpc",
-    "vo" or a "module:Class" planner. Source: colav choice (issue [2.5])."""
+    "vo" or a "module:Class" planner; a per-ship list of one name is accepted (and stored as
+    that name). Source: colav choice (issue [2.5])."""
     own_speed: float | None = None
     """Own-ship start speed U [m/s]; None: the vessel model's full-thrust top speed (10 m/s).
     Source: colav choice (the TS is placed on a collision course for this speed)."""
@@ -297,7 +298,12 @@ class EncounterConfig:
         check_range(own, "speed_variation", self.speed_variation, 0.0, 1.0, high_open=True)
         check_range(own, "path_angle", self.path_angle, -360.0, 360.0, unit="deg")
         check_bool(own, "mirror", self.mirror)
-        check_behaviour(own, "ts_behaviour", self.ts_behaviour, extra=("colreg",))
+        tb = self.ts_behaviour
+        if not isinstance(tb, str) and isinstance(tb, list | tuple) and len(tb) != 1:
+            raise ConfigError(f"{own}.ts_behaviour lists {len(tb)} behaviours; an encounter has "
+                              f"one target ship (give one name, or a list of one)")
+        tb = check_behaviours(own, "ts_behaviour", tb, n=1, extra=("colreg",))
+        object.__setattr__(self, "ts_behaviour", tb if isinstance(tb, str) else tb[0])
         check_range(own, "own_speed", self.own_speed, 0.0, 50.0, low_open=True, unit="m/s",
                     optional=True)
 

@@ -13,7 +13,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from colav.baselines.traffic import check_mix, draw_behaviours, plan_traffic, planner_factory
+from colav.baselines.traffic import (
+    check_behaviours,
+    check_mix,
+    draw_behaviours,
+    per_ship,
+    plan_traffic,
+    planner_factory,
+)
 from colav.config import ConfigError, check_interval, check_range, override
 from colav.dynamics.cybership2 import VesselState
 from colav.geometry import wrap_angle
@@ -71,6 +78,12 @@ class TrafficConfig:
     behaviour_mix: dict[str, float] = field(default_factory=lambda: {"rules": 1.0})
     """Weights of the reactive ships' behaviours over "rules", "sbmpc", "vo" [-] (normalised).
     Source: colav choice (the rule state machine: the cheapest traffic that gives way)."""
+    ts_behaviour: str | tuple[str, ...] = "none"
+    """Fixed target-ship behaviour instead of a drawn mix [-]: "none" (keep course and speed,
+    the thesis), or "rules", "sbmpc", "vo", a "module:Class" planner (each ship steered from
+    its own bridge, colav.baselines.traffic.PlannedTargetShips); one name for every ship or a
+    list of ``n_moving`` names in placement order. Not with ``reactive_share`` > 0. Source:
+    colav choice (issue [2.5]); "none" keeps the thesis traffic bit for bit."""
 
     def __post_init__(self):
         own = "TrafficConfig"
@@ -93,6 +106,19 @@ class TrafficConfig:
         check_range(own, "reactive_share", self.reactive_share, 0.0, 1.0)
         object.__setattr__(self, "behaviour_mix",
                            check_mix(own, "behaviour_mix", self.behaviour_mix))
+        object.__setattr__(self, "ts_behaviour", check_behaviours(
+            own, "ts_behaviour", self.ts_behaviour,
+            n=None if isinstance(self.ts_behaviour, str) else self.n_moving))
+        if self.reactive_share > 0 and fixed_behaviours(self) is not None:
+            raise ConfigError(f"{own}: give either reactive_share (a drawn behaviour mix) or "
+                              f"ts_behaviour (fixed behaviours), not both; got reactive_share "
+                              f"{self.reactive_share} and ts_behaviour {self.ts_behaviour!r}")
+
+
+def fixed_behaviours(tc: TrafficConfig) -> list[str] | None:
+    """``tc.ts_behaviour`` as one name per target ship, or None where every ship is "none"."""
+    names = per_ship(tc.ts_behaviour, tc.n_moving)
+    return None if all(b == "none" for b in names) else names
 
 
 MAX_OBJECTS = 1000
@@ -130,6 +156,10 @@ class MovingObstaclesScenario:
         if self.config.reactive_share > 0:
             for b in self.config.behaviour_mix:  # a missing planner is an error now
                 planner_factory(b)
+        self.ts_behaviours = fixed_behaviours(self.config)
+        for k, b in enumerate(self.ts_behaviours or ()):
+            if b != "none":
+                planner_factory(b, k)
 
     @property
     def traffic(self) -> TrafficConfig:
@@ -194,6 +224,9 @@ class MovingObstaclesScenario:
             behaviours = draw_behaviours(rng, len(pos), tc.reactive_share, tc.behaviour_mix)
             plan_traffic(world, behaviours)
             self.last_params = {"ts_behaviour": behaviours}
+        elif self.ts_behaviours is not None:  # fixed: no draw, the same sea as "none"
+            plan_traffic(world, self.ts_behaviours)
+            self.last_params = {"ts_behaviour": list(self.ts_behaviours)}
         return world
 
 

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from colav.config import check_choice, check_range, override
+from colav.config import ConfigError, check_choice, check_range, override
 from colav.dynamics.cybership2 import VesselState
 from colav.world.path import Path
 from colav.world.world import World
@@ -40,9 +40,21 @@ class ReplayConfig:
     """The own ship starts U(-a, a) to the side of the path start [m]. Source: colav choice."""
     heading_jitter_deg: float = 10.0
     """The initial heading is the path angle + U(-a, a) [deg]. Source: colav choice."""
+    ts_behaviour: str = "none"
+    """Target-ship behaviour [-]: only "none". The other ship follows its recorded AIS track
+    (what it really did); a planner would make it something else than the replay. Use the
+    ``ais`` suite (colav.suites, geometric cases from AIS tracks, ``ts_behaviour`` per ship)
+    for recorded ships that react. Source: colav (issue [2.5])."""
 
     def __post_init__(self):
         own = "ReplayConfig"
+        if self.ts_behaviour != "none":
+            raise ConfigError(
+                f"{own}.ts_behaviour must be 'none', got {self.ts_behaviour!r}: the Göteborg "
+                "replay's other ship follows its recorded AIS track, and steering it by a "
+                "planner would no longer replay the real encounter (for reacting ships on "
+                "recorded tracks use the 'ais' suite's cases, whose ts_behaviour takes "
+                "'rules', 'sbmpc', 'vo' per ship)")
         check_choice(own, "own", self.own, ("ferry", "tanker"))
         check_choice(own, "align", self.align, ("nominal", "real"))
         check_range(own, "own_nominal_speed", self.own_nominal_speed, 0.0, 50.0, low_open=True,

@@ -5,7 +5,9 @@ rotate inside :class:`~colav.suites.scenario.CaseScenario`, the thesis encounter
 own ``path_angle``, and every other scenario case (the real coastlines) through
 :class:`RotatedScenario`: the scenario builds its world as usual (same RNG draws), then
 :func:`rotate_world` turns the path, the own ship, the circles, the land and the target ships
-(constant-velocity and timed-track :class:`~colav.world.obstacles.TargetShips`) rigidly by
+(constant-velocity and timed-track :class:`~colav.world.obstacles.TargetShips`, and the
+planner-steered :class:`~colav.baselines.traffic.PlannedTargetShips` with their behaviours and
+kinematics: their guidance lines are built again from the rotated starts and tracks) rigidly by
 ``heading`` about the own start. The path tables are rotated exactly (not re-fitted), so the
 rotated episode is the same episode up to rounding. A rotated coast is no longer the map's
 frame, so ``map_name`` is None (figures then draw no land) and ``rotated_map`` names it.
@@ -53,7 +55,11 @@ def rotate_path(path: Path, h: float, x0: float, y0: float) -> Path:
 def rotate_world(world, heading_deg: float, _land_cache: dict | None = None):
     """``world`` (at its start) rotated by ``heading_deg`` about the own-ship start (in place;
     returns it). Target ships must be plain :class:`TargetShips` (constant velocity or timed
-    tracks); reactive ships raise :class:`~colav.config.ConfigError`."""
+    tracks) or :class:`~colav.baselines.traffic.PlannedTargetShips` (rebuilt with the same
+    behaviour specs and :class:`~colav.baselines.traffic.TargetShipConfig` on the rotated
+    starts, attached to ``world`` and reset to its time: a planner object given as a behaviour
+    is reused and reset); others (the encounters' ``ReactiveTargetShips``, which rotate with
+    their own ``path_angle``) raise :class:`~colav.config.ConfigError`."""
     h = math.radians(heading_deg)
     if h == 0.0:
         return world
@@ -75,14 +81,25 @@ def rotate_world(world, heading_deg: float, _land_cache: dict | None = None):
         world.polygons = cache[key][1]
     s = world.ships
     if len(s):
-        if type(s) is not TargetShips:
+        from colav.baselines.traffic import PlannedTargetShips
+
+        planned = type(s) is PlannedTargetShips
+        if type(s) is not TargetShips and not planned:
             raise ConfigError(f"cannot rotate target ships of type {type(s).__name__} (only "
-                              "constant-velocity and timed-track TargetShips)")
+                              "constant-velocity and timed-track TargetShips and "
+                              "colav.baselines.traffic.PlannedTargetShips)")
         tracks = [None if tr is None else (tr[0].copy(), rot(tr[1])) for tr in s.tracks]
-        ships = TargetShips(rot(s.p0), s.course0 + h, s.speed0.copy(), s.lengths.copy(),
-                            s.beams.copy(), tracks=tracks)
-        ships.set_time(world.time)
-        world.ships = ships
+        args = (rot(s.p0), s.course0 + h, s.speed0.copy(), s.lengths.copy(),
+                s.beams.copy())
+        if planned:  # the same behaviours and kinematics; guidance built from the rotated starts
+            ships = PlannedTargetShips(*args, tracks=tracks, behaviours=s.behaviour_specs,
+                                       config=s.config)
+            world.ships = ships
+            ships.attach(world)  # reset to the world's time, planners reset, first plan
+        else:
+            ships = TargetShips(*args, tracks=tracks)
+            ships.set_time(world.time)
+            world.ships = ships
     return world
 
 
