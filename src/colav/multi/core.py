@@ -287,6 +287,8 @@ class MultiShipCore:
             if callable(reset):
                 reset(SeatView(self, self.member[s]))
         self._hist = None
+        self._clr: dict = {}
+        self._polys: dict = {}
         if self.judge:
             self._hist = ([float(scene.time)], [sim.X.copy()], [self.P.copy()],
                           [self.Vel.copy()], [self.H.copy()])
@@ -315,8 +317,14 @@ class MultiShipCore:
         verts = _hulls(self.H, self.P, self.body)
         o = self.others
         self.verts = verts
-        self.sim.hold_ship_rows(self.P[o], self.Vel[o], verts[o],
-                                self.radius[o] if first else None)
+        sim = self.sim
+        if first or sim.pos.shape[1] != o.shape[1]:
+            sim.hold_ship_rows(self.P[o], self.Vel[o], verts[o],
+                               self.radius[o] if first else None)
+        else:  # the rows are exactly the other vessels: gather straight into them
+            np.take(self.P, o, axis=0, out=sim.pos)
+            np.take(self.Vel, o, axis=0, out=sim.vel)
+            np.take(verts, o, axis=0, out=sim.verts)
 
     def step_arrays(self, actions):
         """One step of every seat. ``actions`` ``(n_learners, 2)``: one row per learner seat
@@ -448,8 +456,37 @@ class MultiShipCore:
         X = np.array(self._hist[1][:end])
         P, Vel, H = (np.array(h[:end]) for h in self._hist[2:])
         o = self.others[j]
+        clr = np.column_stack([self._pair_clearance(s, int(q), P, H) for q in o])
         return judge_arrays(t, X[:, :, j], P[:, o], Vel[:, o], H[:, o], self.lengths[o],
-                            self.beams[o], self.lengths[s], self.beams[s], warn=False)
+                            self.beams[o], self.lengths[s], self.beams[s], clearance=clr,
+                            warn=False)
+
+    def _pair_clearance(self, a: int, b: int, P, H) -> np.ndarray:
+        """Hull clearance of vessels ``a`` and ``b`` over the samples of ``P``, ``H``: the
+        judge's own :func:`colav.colregs.cpa.hull_clearance` (``shapely.distance`` of the
+        :func:`~colav.colregs.cpa.hull_polygons`), with each vessel's hull polygons built once
+        per sample and each pair's distances once (both seats' verdicts share them)."""
+        import shapely
+
+        key = (min(a, b), max(a, b))
+        have = self._clr.get(key, np.zeros(0))
+        T = len(P)
+        if len(have) < T:
+            T0 = len(have)
+            pa, pb = self._hull_history(key[0], P, H), self._hull_history(key[1], P, H)
+            new = np.asarray(shapely.distance(pa[T0:T], pb[T0:T]), float)
+            have = self._clr[key] = np.concatenate([have, new])
+        return have[:T]
+
+    def _hull_history(self, k: int, P, H) -> np.ndarray:
+        from colav.colregs.cpa import hull_polygons
+
+        have = self._polys.get(k, np.zeros(0, object))
+        if len(have) < len(P):
+            new = hull_polygons(P[len(have):, k], H[len(have):, k], self.lengths[k],
+                                self.beams[k])
+            have = self._polys[k] = np.concatenate([have, new])
+        return have
 
     # -- views -------------------------------------------------------------------------------
     def seat_world(self, j: int) -> World:

@@ -71,8 +71,8 @@ class ColavParallelEnv(ParallelEnv):
     def reset(self, seed: int | None = None, options: dict | None = None):
         obs, info = self.core.reset(seed)
         self.agents = list(self.possible_agents)
-        return ({a: obs[k] for k, a in enumerate(self.agents)},
-                {a: _agent_info(info, k) for k, a in enumerate(self.agents)})
+        return (dict(zip(self.agents, obs)),
+                dict(zip(self.agents, _agent_infos(info, range(len(self.agents))))))
 
     def step(self, actions: dict):
         if not self.agents:
@@ -98,11 +98,12 @@ class ColavParallelEnv(ParallelEnv):
             a[self._index[name]] = v
         obs, rew, term, trunc, info = self.core.step_arrays(a)
         idx = [self._index[n] for n in live]
+        rew, term, trunc = rew.tolist(), term.tolist(), trunc.tolist()
         out = ({n: obs[k] for n, k in zip(live, idx)},
-               {n: float(rew[k]) for n, k in zip(live, idx)},
-               {n: bool(term[k]) for n, k in zip(live, idx)},
-               {n: bool(trunc[k]) for n, k in zip(live, idx)},
-               {n: _agent_info(info, k) for n, k in zip(live, idx)})
+               {n: rew[k] for n, k in zip(live, idx)},
+               {n: term[k] for n, k in zip(live, idx)},
+               {n: trunc[k] for n, k in zip(live, idx)},
+               dict(zip(live, _agent_infos(info, idx))))
         self.agents = [n for n, k in zip(live, idx) if not (term[k] or trunc[k])]
         return out
 
@@ -118,10 +119,16 @@ class ColavParallelEnv(ParallelEnv):
         return np.column_stack([c.P, c.H, c.Vel])
 
 
-def _agent_info(info: dict, k: int) -> dict:
-    out = {key: (bool(info[key][k]) if info[key].dtype == bool else float(info[key][k]))
-           for key in _SCALARS}
-    out["reward_terms"] = {key: float(v[k]) for key, v in info["reward_terms"].items()}
-    if info["verdicts"][k] is not None:
-        out["verdicts"] = info["verdicts"][k]
+def _agent_infos(info: dict, rows) -> list[dict]:
+    """The per-agent info dicts of the learner rows ``rows`` (arrays to lists once: cheaper
+    than indexing numpy scalars per agent)."""
+    cols = {key: info[key].tolist() for key in _SCALARS}
+    terms = {key: v.tolist() for key, v in info["reward_terms"].items()}
+    out = []
+    for k in rows:
+        d = {key: c[k] for key, c in cols.items()}
+        d["reward_terms"] = {key: c[k] for key, c in terms.items()}
+        if info["verdicts"][k] is not None:
+            d["verdicts"] = info["verdicts"][k]
+        out.append(d)
     return out

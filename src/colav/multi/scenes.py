@@ -54,7 +54,7 @@ class SeaConfig:
     after_meeting: float | None = None
     """Path length beyond the crossing area [m]; None: the ship's start distance (the goal as
     far beyond as the start was before)."""
-    min_start_distance: float = 1000.0
+    min_start_distance: float = 500.0
     """Smallest distance between two ships' starts [m] (rejection sampling)."""
     start_speed: float = 0.0
     """Surge speed at the start [m/s] (0: at rest, as on the single-agent training sea)."""
