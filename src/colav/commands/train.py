@@ -1,4 +1,6 @@
-"""``colav train``: train a PPO agent (thesis hyperparameters by default), or resume a run."""
+"""``colav train``: train a PPO agent (thesis hyperparameters by default), or resume a run;
+``--multi-agent``: one parameter-shared policy for every learner seat of multi-ship scenes
+(:mod:`colav.training.multi_vec`)."""
 
 from __future__ import annotations
 
@@ -24,11 +26,22 @@ def _run(args) -> int:
 
     try:
         if args.resume:
-            run = resume(args.resume, args.steps)
+            from colav.training.multi_vec import is_multi_run, resume_multi
+
+            if is_multi_run(args.resume):
+                run = resume_multi(args.resume, args.steps)
+            else:
+                if args.multi_agent:
+                    raise ConfigError(f"{args.resume} is not a multi-agent run (its "
+                                      f"config.json has no 'multi' section)")
+                run = resume(args.resume, args.steps)
         else:
             if not args.out:
                 raise SystemExit("colav train: --out RUN_DIR is required (or --resume RUN_DIR)")
-            env_kwargs = json.loads(args.env_kwargs) if args.env_kwargs else {}
+            try:
+                env_kwargs = json.loads(args.env_kwargs) if args.env_kwargs else {}
+            except json.JSONDecodeError as exc:
+                raise ConfigError(f"--env-kwargs is not valid JSON: {exc}") from None
             cfg = TrainConfig(env_id=args.env, reward=args.reward, hyperparams=args.hyperparams,
                               seed=args.seed, total_timesteps=args.steps, n_envs=args.n_envs,
                               vec_env=args.vec_env, checkpoint_freq=args.checkpoint_freq,
@@ -37,12 +50,51 @@ def _run(args) -> int:
                               init_model=args.init_model,
                               init_log_std=args.init_log_std,
                               init_thrust_scale=args.init_thrust_scale)
-            run = train(cfg, args.out)
+            if args.multi_agent:
+                run = _train_multi(cfg, args)
+            else:
+                run = train(cfg, args.out)
     except (ConfigError, RunFinishedError, FileExistsError, FileNotFoundError) as exc:
         raise SystemExit(f"colav train: {exc}") from exc
     print(f"run directory: {run}")
     print(f"model: {run / 'final_model.zip'}; figures: colav plot training {run}")
     return 0
+
+
+def _multi_config(args):
+    """The :class:`~colav.training.multi_vec.MultiTrainConfig` of the ``--multi-*`` options."""
+    from colav.config import ConfigError
+    from colav.training.multi_vec import MultiTrainConfig
+
+    try:
+        options = json.loads(args.multi_options) if args.multi_options else {}
+    except json.JSONDecodeError as exc:
+        raise ConfigError(f"--multi-options is not valid JSON: {exc}") from None
+    if not isinstance(options, dict):
+        raise ConfigError(f"--multi-options must be a JSON object, got {args.multi_options!r}")
+    roles = None
+    if args.roles:
+        roles = [r.strip() for r in args.roles.split(",")]
+        if len(roles) == 1:
+            roles = roles * (args.ships or 1) if args.ships else roles
+    ships = args.ships
+    if ships is None and args.multi_scenario == "sea":
+        ships = len(roles) if roles and len(roles) > 1 else 4
+    return MultiTrainConfig(scenario=args.multi_scenario, n_ships=ships, roles=roles,
+                            scenes=args.scenes, ended=args.ended, suite=args.suite,
+                            case=args.case, heading=args.heading, area=args.area,
+                            scenario_options=options)
+
+
+def _train_multi(cfg, args):
+    from colav.training.multi_vec import train_multi
+
+    if cfg.vec_env not in ("auto", "native"):
+        from colav.config import ConfigError
+
+        raise ConfigError("--vec-env does not apply to --multi-agent (the multi-ship adapter "
+                          "steps its scenes in-process)")
+    return train_multi(cfg, _multi_config(args), args.out)
 
 
 def add_parser(sub: argparse._SubParsersAction) -> None:
@@ -99,4 +151,39 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="with --init-policy: scale the actor's raw thrust output (brings a "
                         "saturated full-thrust policy back within reach of exploration)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    m = p.add_argument_group(
+        "multi-agent (parameter-shared) training",
+        "--multi-agent trains one policy for every learner seat of colav.multi scenes: slot "
+        "r*L+k of the vector env is learner seat k of scene r (colav.training.multi_vec); "
+        "--steps counts agent steps, the PPO hyperparameters are the set's (n_envs = scenes "
+        "x learner seats), the policy runs in --env (same observation and action spaces) and "
+        "ships like a single-agent one. Example: colav train --multi-agent --ships 4 "
+        "--hyperparams thesis-batched --out runs/m1")
+    m.add_argument("--multi-agent", action="store_true",
+                   help="parameter-shared multi-ship training (see the group text)")
+    m.add_argument("--multi-scenario", default="sea", choices=["sea", "case", "coastal"],
+                   help="colav.multi scenario")
+    m.add_argument("--ships", type=_positive_int, default=None,
+                   help="ships (seats) per scene (sea: default 4; coastal: own ship and its "
+                        "nearest; case: the case's count)")
+    m.add_argument("--roles", default=None,
+                   help="comma-separated role per seat: learner, ais, or a policy name "
+                        "(qualitative, hold_course, sbmpc, ...); at least one learner; "
+                        "default all learners")
+    m.add_argument("--scenes", type=_positive_int, default=None,
+                   help="scenes stepped side by side (default: the set's n_envs / learner "
+                        "seats)")
+    m.add_argument("--ended", default="mask", choices=["mask", "scene"],
+                   help="a seat that ends before its scene: mask = the scene runs on, the "
+                        "slot's ghost steps are left out of the PPO loss (exact per-seat "
+                        "episodes); scene = the first seat to end truncates the others and "
+                        "resets the scene")
+    m.add_argument("--suite", default=None, help="case scenario: suite name")
+    m.add_argument("--case", default=None, help="case scenario: case id")
+    m.add_argument("--heading", type=float, default=0.0, help="case scenario: rotation [deg]")
+    m.add_argument("--area", default=None,
+                   help="coastal scenario: trondheim, orland_agdenes or froan")
+    m.add_argument("--multi-options", default=None,
+                   help='JSON scenario options, e.g. \'{"start_distance": [3000, 4000]}\' '
+                        "(SeaConfig fields for sea)")
     p.set_defaults(func=_run)
