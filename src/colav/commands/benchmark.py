@@ -49,8 +49,34 @@ def default_policies() -> list[str]:
     return list(available_agents()) + ["hold_course", "los"]
 
 
+def _run_multi(args) -> int:
+    """``--multi``: self-play (:mod:`colav.evaluation.benchmark_multi`)."""
+    from colav.agents import available_agents
+    from colav.config import ConfigError
+    from colav.evaluation.benchmark_multi import MULTI_SUITES, run_multi_benchmark
+
+    policies = list(dict.fromkeys(_flat(args.policy))) or list(available_agents())
+    suites = list(dict.fromkeys(_flat(args.suite))) or list(MULTI_SUITES)
+    headings = list(dict.fromkeys(_flat(args.heading))) or [0.0]
+    cases = [c.strip() for c in args.cases.split(",") if c.strip()] if args.cases else None
+    try:
+        res = run_multi_benchmark(policies, suites, episodes=args.episodes, seed=args.seed,
+                                  out=args.out, headings=headings, exact=args.exact,
+                                  cases=cases, progress=print)
+    except ConfigError as exc:
+        print(f"colav benchmark: error: {exc}", file=sys.stderr)
+        return 2
+    print(f"{res.wall_time:.0f} s")
+    for f in res.files.values():
+        print(f"wrote {f}")
+    return 0
+
+
 def _run(args) -> int:
     from colav.config import ConfigError
+
+    if getattr(args, "multi", False):
+        return _run_multi(args)
     from colav.evaluation.benchmark import run_benchmark
 
     policies = list(dict.fromkeys(_flat(args.policy))) or default_policies()
@@ -136,4 +162,9 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                    help="COLREG judge preset; its r_nm is the near-miss distance (default "
                         "colav)")
     p.add_argument("--no-figures", action="store_true", help="skip the figure grid")
+    p.add_argument("--multi", action="store_true",
+                   help="self-play: the policy in every seat of each case's ships (multi-ship "
+                        "env, colav.multi; default suites imazu,random, default policies the "
+                        "shipped agents); writes OUT/ships.csv, OUT/pairs.csv, "
+                        "OUT/summary.json and OUT/selfplay.md (docs/benchmark.md)")
     p.set_defaults(func=_run)
