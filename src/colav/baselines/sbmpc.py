@@ -202,9 +202,13 @@ class SBMPCConfig:
     starboard crosser, readily apparent, held until past and clear), stand-on ships keeping
     course and speed until rule 17(a)(ii), no port turn towards a port crosser (17(c)).
     False: the published-cost SB-MPC above, bit for bit. Source: colav extension of Johansen
-    et al. 2016 (rule-derived constraints on the behaviours, after Hagen et al. 2018, ICRA,
-    "MPC-based collision avoidance strategy for existing marine vessel guidance systems");
-    the thresholds are the judge's (colav preset, docs/colregs.md)."""
+    et al. 2016; precedents: Hagen, Kufoalor, Brekke, Johansen 2018 (ICRA, "MPC-based
+    collision avoidance strategy for existing marine vessel guidance systems": transitional
+    costs that keep a manoeuvre being executed, the tau term above) and Eriksen, Bitar,
+    Breivik, Lekkas 2019 (arXiv:1907.00198, "Hybrid collision avoidance for ASVs compliant
+    with COLREGs rules 8 and 13-17": a state machine classifying each vessel that sets the
+    MPC's COLREG constraints); the thresholds are the judge's (colav preset,
+    docs/colregs.md)."""
     role_preset: str = "colav"
     """Judge preset whose classification thresholds assign the roles [-]. Source:
     :mod:`colav.colregs.presets` (as ``RulesConfig.preset``)."""
@@ -957,11 +961,15 @@ class RoleState:
         keep = (speed >= 1.0) & (chi == 0.0)
         ox, oy, ochi, ou = pred
         if self.duty.any():
-            turn = np.abs((ochi - own.course + math.pi) % TWO_PI - math.pi).max(axis=1)
-            apparent = (turn >= math.radians(c.min_alteration) - 1e-9) | \
-                (speed <= c.apparent_speed + 1e-9)
-            broken += ~apparent
             duty_roles = {self.roles[i] for i in np.flatnonzero(self.duty)}
+            # an overtaking ship slowed behind the other never passes it: only a course
+            # alteration is its apparent action, and its speed is not held (§2.9, R2)
+            by_course = duty_roles == {enc.OVERTAKING}
+            turn = np.abs((ochi - own.course + math.pi) % TWO_PI - math.pi).max(axis=1)
+            apparent = turn >= math.radians(c.min_alteration) - 1e-9
+            if not by_course:
+                apparent |= speed <= c.apparent_speed + 1e-9
+            broken += ~apparent
             if duty_roles & {enc.HEAD_ON, enc.CROSSING_GIVE_WAY}:
                 broken += chi < 0.0                                   # rules 14, 15
             for i in np.flatnonzero(self.duty):
@@ -970,8 +978,8 @@ class RoleState:
             if self.held is not None:
                 p_h, chi_h = self.held
                 side = math.copysign(1.0, chi_h)
-                ok = (speed <= p_h + 1e-9) & ((chi_h == 0.0) | (side * chi >= abs(chi_h) - 1e-9)
-                                               | (speed == 0.0))
+                ok = (by_course | (speed <= p_h + 1e-9)) & (
+                    (chi_h == 0.0) | (side * chi >= abs(chi_h) - 1e-9) | (speed == 0.0))
                 broken += ~ok
         if self.stand.any():
             broken += ~keep                                           # 17(a)(i)
