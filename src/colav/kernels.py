@@ -4,8 +4,7 @@ numpy pays about 1-2 µs per array call whatever the array length, so the guidan
 (~60 small array calls) cost more at N = 1 than the scalar Python it replaced, and its
 600-point window gather dominates at N = 256 (docs/performance.md). These steps are written
 here once more as plain loops compiled by numba (``cache=True``; the first step after an
-install compiles every kernel of colav in a few seconds; the own-ship RK4 step stays numpy
-only: compiling it cost about 1 s for a few µs a step):
+install compiles every kernel of colav in a few seconds):
 
 * :func:`project_rows` = :func:`colav.guidance.batch.project_numpy`;
 * :func:`ship_edges`: the target ships' range culling and hull edges, and the hull-collision
@@ -14,7 +13,12 @@ only: compiling it cost about 1 s for a few µs a step):
 * :func:`path_tables`: :class:`colav.world.path.Path`'s construction (scipy's PCHIP sampled
   at ~4 points a metre, arc length, tables, unwrapped tangent angle), which made up about a
   third of a training-sea vector step at N = 256 through the resets (3.1 ms a path in numpy
-  and scipy, 0.7-0.9 ms compiled; :data:`PATH_ENABLED`).
+  and scipy, 0.7-0.9 ms compiled; :data:`PATH_ENABLED`);
+* :func:`vessel_step`: the own-ship RK4 (or Euler) step of
+  :meth:`colav.dynamics.cybership2.VesselModel.step_arrays` for the members of a batch (about
+  60 array calls per step, ~0.9 ms at 16 members on a loaded machine, ~30 µs compiled;
+  :data:`DYNAMICS_ENABLED`). The single env (one member) keeps the float step, so its start
+  compiles nothing more.
 
 The numpy versions stay the reference: they are what runs when numba is missing (or
 ``COLAV_NUMBA=0``), and the tests check that both give the same results (bit for bit where
@@ -431,3 +435,114 @@ def path_tables(wp: np.ndarray, ds: float):
     st, xt, yt, raw, at = (np.empty(n) for _ in range(5))
     _path_table(xq, yq, s_fine, st, xt, yt, raw, at)
     return length, length / (n - 1), st, xt, yt, at
+
+
+DYNAMICS_ENABLED = ENABLED and NUMPY_USES_LIBM
+"""Whether :meth:`colav.dynamics.cybership2.VesselModel.step_matrix` steps with
+:func:`vessel_step` (numba present and numpy's ``sin``/``cos`` are libm's, so the compiled
+step gives numpy's bits; else the numpy step)."""
+
+# Indices into the parameter vector of :func:`vessel_step` (VesselModel._kernel_params).
+(V_SCALE, V_THRUST_MAX, V_MOMENT_MAX, V_MI11, V_MI22, V_MI23, V_MI32, V_MI33, V_LINEAR,
+ V_FULL_CORIOLIS, V_D11, V_D22, V_D23, V_D32, V_D33, V_NEG_X_U, V_X_UU, V_X_UUU, V_NEG_Y_V,
+ V_Y_VV, V_Y_RV, V_NEG_Y_R, V_Y_VR, V_Y_RR, V_NEG_N_V, V_N_VV, V_N_RV, V_NEG_N_R, V_N_VR,
+ V_N_RR, V_M, V_X_G, V_M_XG, V_NEG_M, V_X_UDOT, V_NEG_X_UDOT, V_Y_VDOT, V_HALF_NR_YR) = range(38)
+N_VESSEL_PARAMS = 38
+
+
+def _vessel_rhs(p, y, thrust, moment, k):
+    """``k[:] = d/dt (x, y, psi, u, v, r)`` (SI): VesselModel.derivative and
+    body_acceleration, operation for operation."""
+    psi, uu, vv, r = y[2], y[3], y[4], y[5]
+    scale = p[V_SCALE]
+    u, v = uu / scale, vv / scale
+    if p[V_LINEAR] != 0.0:
+        d11, d22, d23, d32, d33 = p[V_D11], p[V_D22], p[V_D23], p[V_D32], p[V_D33]
+    else:
+        au, av, ar = abs(u), abs(v), abs(r)
+        d11 = p[V_NEG_X_U] - p[V_X_UU] * au - p[V_X_UUU] * u * u
+        d22 = p[V_NEG_Y_V] - p[V_Y_VV] * av - p[V_Y_RV] * ar
+        d23 = p[V_NEG_Y_R] - p[V_Y_VR] * av - p[V_Y_RR] * ar
+        d32 = p[V_NEG_N_V] - p[V_N_VV] * av - p[V_N_RV] * ar
+        d33 = p[V_NEG_N_R] - p[V_N_VR] * av - p[V_N_RR] * ar
+    fx = thrust - d11 * u
+    fy = -(d22 * v + d23 * r)
+    fn = moment - (d32 * v + d33 * r)
+    if p[V_FULL_CORIOLIS] != 0.0:
+        m, xg = p[V_M], p[V_X_G]
+        a_v = p[V_Y_VDOT] * v + p[V_HALF_NR_YR] * r
+        fx -= (p[V_NEG_M] * (xg * r + v) * r) + a_v * r
+        fy -= (m * u * r) + (p[V_NEG_X_UDOT] * u * r)
+        fn -= (m * (xg * r + v) * u - m * u * v) + (-a_v * u + p[V_X_UDOT] * u * v)
+    else:
+        fy -= p[V_M] * u * r
+        fn -= p[V_M_XG] * u * r
+    du = p[V_MI11] * fx
+    dv = p[V_MI22] * fy + p[V_MI23] * fn
+    dr = p[V_MI32] * fy + p[V_MI33] * fn
+    cs, sn = math.cos(psi), math.sin(psi)
+    k[0] = uu * cs - vv * sn
+    k[1] = uu * sn + vv * cs
+    k[2] = r
+    k[3] = du * scale
+    k[4] = dv * scale
+    k[5] = dr
+
+
+_vessel_rhs = _jit(_vessel_rhs)
+
+
+def _vessel_step(p, X, a0, a1, n_sub, h, rk4, out):
+    y = np.empty(6)
+    yt = np.empty(6)
+    k1, k2, k3, k4 = np.empty(6), np.empty(6), np.empty(6), np.empty(6)
+    hh = 0.5 * h
+    h6 = h / 6.0
+    for j in range(X.shape[1]):
+        # np.minimum(np.maximum(a, lo), hi): the first argument unless the second wins
+        t = a0[j]
+        t = t if (t >= 0.0 or t != t) else 0.0
+        t = t if (t <= 1.0 or t != t) else 1.0
+        q = a1[j]
+        q = q if (q >= -1.0 or q != q) else -1.0
+        q = q if (q <= 1.0 or q != q) else 1.0
+        thrust = p[V_THRUST_MAX] * t
+        moment = p[V_MOMENT_MAX] * q
+        for c in range(6):
+            y[c] = X[c, j]
+        for _ in range(n_sub):
+            _vessel_rhs(p, y, thrust, moment, k1)
+            if rk4:
+                for c in range(6):
+                    yt[c] = y[c] + hh * k1[c]
+                _vessel_rhs(p, yt, thrust, moment, k2)
+                for c in range(6):
+                    yt[c] = y[c] + hh * k2[c]
+                _vessel_rhs(p, yt, thrust, moment, k3)
+                for c in range(6):
+                    yt[c] = y[c] + h * k3[c]
+                _vessel_rhs(p, yt, thrust, moment, k4)
+                for c in range(6):
+                    y[c] = y[c] + h6 * (k1[c] + 2.0 * k2[c] + 2.0 * k3[c] + k4[c])
+            else:
+                for c in range(6):
+                    y[c] = y[c] + h * k1[c]
+        for c in range(6):
+            out[c, j] = y[c]
+        out[2, j] = (y[2] + math.pi) % TWO_PI - math.pi  # colav.geometry.wrap_angle
+
+
+_vessel_step = _jit(_vessel_step)
+
+
+def vessel_step(p: np.ndarray, X: np.ndarray, a0, a1, n_sub: int, h: float,
+                rk4: bool) -> np.ndarray:
+    """``(6, n)`` states after ``n_sub`` integrator steps of ``h`` seconds (RK4 or Euler) of
+    :meth:`colav.dynamics.cybership2.VesselModel.step_arrays` for the states ``X`` ``(6, n)``
+    and actions ``a0``, ``a1`` ``(n,)``, heading wrapped; ``p`` is the model's parameter
+    vector (``VesselModel._kernel_params``)."""
+    out = np.empty((6, X.shape[1]))
+    c = np.ascontiguousarray
+    _vessel_step(p, c(X, float), c(a0, float), c(a1, float), int(n_sub), float(h), bool(rk4),
+                 out)
+    return out

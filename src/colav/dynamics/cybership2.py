@@ -98,7 +98,8 @@ class VesselConfig:
                      "sim_dt"):
             val = getattr(self, name)
             if not (isinstance(val, int | float) and math.isfinite(val) and val > 0):
-                raise ValueError(f"VesselConfig.{name} must be a positive finite number, got {val!r}")
+                raise ValueError(f"VesselConfig.{name} must be a positive finite number, "
+                                 f"got {val!r}")
 
 
 class VesselState(NamedTuple):
@@ -206,6 +207,32 @@ class VesselModel:
         # is x for finite y), so they are computed once instead of on every evaluation.
         self._linear_damping = ((-c.X_u, -c.Y_v, -c.Y_r, -c.N_v, -c.N_r)
                                 if not any(nonlinear) else None)
+        self._kernel_params = self._vessel_params()
+
+    def _vessel_params(self) -> np.ndarray:
+        """The parameter vector of :func:`colav.kernels.vessel_step` (the constants of
+        :meth:`body_acceleration` as Python computes them, so the products are the same)."""
+        from colav import kernels as K
+
+        c, cfg = self.coefficients, self.config
+        p = np.zeros(K.N_VESSEL_PARAMS)
+        p[K.V_SCALE], p[K.V_THRUST_MAX], p[K.V_MOMENT_MAX] = (cfg.length_scale, cfg.thrust_max,
+                                                              cfg.moment_max)
+        p[K.V_MI11], p[K.V_MI22], p[K.V_MI23] = self._mi11, self._mi22, self._mi23
+        p[K.V_MI32], p[K.V_MI33] = self._mi32, self._mi33
+        p[K.V_LINEAR] = 1.0 if self._linear_damping else 0.0
+        p[K.V_FULL_CORIOLIS] = 1.0 if c.full_coriolis else 0.0
+        if self._linear_damping:
+            p[[K.V_D11, K.V_D22, K.V_D23, K.V_D32, K.V_D33]] = self._linear_damping
+        p[K.V_NEG_X_U], p[K.V_X_UU], p[K.V_X_UUU] = -c.X_u, c.X_uu, c.X_uuu
+        p[K.V_NEG_Y_V], p[K.V_Y_VV], p[K.V_Y_RV] = -c.Y_v, c.Y_vv, c.Y_rv
+        p[K.V_NEG_Y_R], p[K.V_Y_VR], p[K.V_Y_RR] = -c.Y_r, c.Y_vr, c.Y_rr
+        p[K.V_NEG_N_V], p[K.V_N_VV], p[K.V_N_RV] = -c.N_v, c.N_vv, c.N_rv
+        p[K.V_NEG_N_R], p[K.V_N_VR], p[K.V_N_RR] = -c.N_r, c.N_vr, c.N_rr
+        p[K.V_M], p[K.V_X_G], p[K.V_M_XG], p[K.V_NEG_M] = c.m, c.x_g, c.m * c.x_g, -c.m
+        p[K.V_X_UDOT], p[K.V_NEG_X_UDOT], p[K.V_Y_VDOT] = c.X_udot, -c.X_udot, c.Y_vdot
+        p[K.V_HALF_NR_YR] = 0.5 * (c.N_vdot + c.Y_rdot)
+        return p
 
     # -- actuators -------------------------------------------------------------------------
     def tau_from_action(self, a0: float, a1: float) -> tuple[float, float]:
@@ -284,6 +311,24 @@ class VesselModel:
         for _ in range(n_sub):
             y = self._integrate(f, y, h)
         return (y[0], y[1], wrap_angle(y[2]), y[3], y[4], y[5])
+
+    def step_matrix(self, X: np.ndarray, a0: np.ndarray, a1: np.ndarray, dt: float,
+                    compiled: bool | None = None) -> np.ndarray:
+        """:meth:`step_arrays` on a ``(6, n)`` state matrix (one column per vessel), returning
+        the new ``(6, n)`` matrix: the compiled loop :func:`colav.kernels.vessel_step` where
+        :data:`colav.kernels.DYNAMICS_ENABLED` (the same bits: every operation in numpy's
+        order, libm's ``sin``/``cos``), else :meth:`step_arrays`. ``compiled`` False forces
+        the numpy step (the reference of the tests)."""
+        from colav import kernels
+
+        if compiled is None:
+            compiled = kernels.DYNAMICS_ENABLED
+        if not compiled:
+            return np.array(self.step_arrays(tuple(X), a0, a1, dt))
+        cfg = self.config
+        n_sub = max(1, math.ceil(dt / cfg.sim_dt - 1e-9))
+        return kernels.vessel_step(self._kernel_params, X, a0, a1, n_sub, dt / n_sub,
+                                   cfg.integrator == "rk4")
 
     # -- analytic helpers (used by tests and docs) ----------------------------------------------
     @property

@@ -3,8 +3,10 @@ r"""The batched simulation core: N env members stepped with one set of array cal
 :class:`BatchSim` holds the state of ``n`` members of one env configuration (scenario, reward
 design, :class:`~colav.envs.colav_env.EnvConfig`) in arrays and advances all of them at once:
 
-1. **dynamics**: :meth:`colav.dynamics.cybership2.VesselModel.step_arrays` on the column arrays
-   (x, y, psi, u, v, r) of all members (with one member, on floats: the same arithmetic);
+1. **dynamics**: :meth:`colav.dynamics.cybership2.VesselModel.step_matrix` on the state matrix
+   (x, y, psi, u, v, r) of all members (compiled where that gives numpy's bits; with one
+   member, :meth:`~colav.dynamics.cybership2.VesselModel.step_arrays` on floats: the same
+   arithmetic);
 2. **traffic**: constant-velocity target ships ``p0 + v0 t`` for all members in one expression;
    ships with their own behaviour (timed tracks, reactive COLREG ships) are advanced by their
    :class:`~colav.world.obstacles.TargetShips` object and copied in;
@@ -315,9 +317,8 @@ class BatchSim:
             y = self.model.step_arrays(tuple(float(v) for v in self.X[:, 0]),
                                        float(action[0, 0]), float(action[0, 1]), cfg.step_dt)
             new = np.array(y, float)[:, None]
-        else:
-            new = np.array(self.model.step_arrays(tuple(self.X), action[:, 0], action[:, 1],
-                                                  cfg.step_dt))
+        else:  # compiled where it gives numpy's bits (VesselModel.step_matrix)
+            new = self.model.step_matrix(self.X, action[:, 0], action[:, 1], cfg.step_dt)
         self.X = new
         self.time += cfg.step_dt
         self.steps += 1
