@@ -402,7 +402,9 @@ def test_sbmpc_own_ship_passes_clear_turning_starboard(suite, case_id):
         assert v.situation in (enc.HEAD_ON, enc.CROSSING_GIVE_WAY)
         if v.situation == enc.HEAD_ON:
             assert v.passing_side == "port"  # rule 14: port to port
-        assert v.crossed != "ahead"  # rule 15: not ahead of a give-way crosser
+        if v.situation == enc.CROSSING_GIVE_WAY:  # rule 15: not ahead of the crosser (a
+            assert v.crossed != "ahead"           # head-on ship's line may be crossed ahead
+            # of it while turning away to starboard: no rule and no judge flag, §2.7)
         assert not v.hard_violation
 
 

@@ -224,11 +224,6 @@ class SBMPCConfig:
     ... Source: the judge's r_risk = 28 L (``RulesConfig.risk_distance``)."""
     t_max: float = 1200.0
     """... with the no-action TCPA in (0, t_max] [s]. Source: the judge's t_risk."""
-    clear_distance: float = 351.0
-    """Past and clear: TCPA <= 0 on the current velocity and the guidance velocity no longer
-    passes within this hull-to-hull distance in the future [m]. Source: colav, as
-    ``RulesPlanner`` (max(risk_distance, safe_distance)), so that duty and release cannot
-    alternate."""
     min_alteration: float = 32.0
     """A give-way behaviour is readily apparent when its predicted course turns at least this
     far from the course at the plan (or ``P <= apparent_speed``) [deg]. Source: rule 8(b); the
@@ -313,7 +308,7 @@ class SBMPCConfig:
             raise ConfigError(f"{own}.role_preset: {e}") from None
         for name in ("role_range", "act_range", "stand_on_range"):
             check_range(own, name, getattr(self, name), 0.0, 1e6, low_open=True, unit="m")
-        for name in ("risk_distance", "clear_distance", "stand_on_dcpa", "close_quarters"):
+        for name in ("risk_distance", "stand_on_dcpa", "close_quarters"):
             check_range(own, name, getattr(self, name), 0.0, 1e6, unit="m")
         check_range(own, "t_max", self.t_max, 0.0, 1e6, low_open=True, unit="s")
         check_range(own, "min_alteration", self.min_alteration, 0.0, 180.0, unit="deg")
@@ -833,15 +828,19 @@ class RoleState:
        then (rule 7: the no-action hull-to-hull passing distance below ``risk_distance`` with
        the TCPA in ``(0, t_max]``, on the current, the guidance or the kept course's
        velocity) -- what :class:`colav.baselines.rules.RulesPlanner` latches.
-    2. **Give-way** (head-on, crossing give-way, overtaking), with a duty (risk latched or
-       risk now on the guidance velocity) and the target within ``act_range``: keeping the
+    2. **Give-way** (head-on, crossing give-way, overtaking), with a duty (begun once the
+       target is within ``act_range`` with a risk latched or a risk now on the guidance
+       velocity; it lasts until the target is past and clear): keeping the
        guidance and any behaviour that is not readily apparent (predicted course turn below
        ``min_alteration``, speed factor above ``apparent_speed``) break a constraint; in
        head-on and crossing so does a port offset (rules 14, 15 as the judge reads them), and
        a behaviour whose prediction crosses a starboard crosser's course line ahead of it
        (rule 15). The chosen action is **held** (no smaller offset on its side, no higher
        speed) while any duty lasts: until the target is past and clear (TCPA <= 0 on the
-       current velocity, and the guidance no longer passes within ``clear_distance``).
+       current and on the guidance velocity, as ``RulesPlanner``'s current and held course;
+       or beyond ``role_range``). Ending it on a guidance that merely no longer leads within
+       a passing distance let an overtaker that had moved aside return to the path and pass
+       late and close (random suite, §2.6 R3).
     3. **Stand-on** (crossing stand-on, being overtaken), with a risk latched or now: every
        behaviour but keeping the guidance (P = 1, chi = 0) breaks a constraint until 17(a)(ii)
        (within ``stand_on_range`` with the predicted hull-to-hull passing distance on the
@@ -872,6 +871,7 @@ class RoleState:
         self.risky: list = []          # rule 7 when latched
         self.done: list = []           # past and clear
         self.triggered: list = []      # 17(a)(ii) reached
+        self.acting: list = []         # a give-way duty begun (within act_range)
         self.closest: list = []        # smallest centre range so far [m]
         self.held: tuple | None = None  # (P, chi) held for the give-way duties
         self.info: dict = {}
@@ -880,6 +880,7 @@ class RoleState:
         if len(self.roles) != k:
             self.roles, self.kept = [None] * k, [0.0] * k
             self.risky, self.done, self.triggered = [False] * k, [False] * k, [False] * k
+            self.acting = [False] * k
             self.closest = [math.inf] * k
             self.held = None
 
@@ -922,7 +923,7 @@ class RoleState:
                                      or (0.0 < tk <= c.t_max and dk < c.risk_distance))
             if self.roles[i] is None or self.done[i]:
                 continue
-            if tc_cur[i] <= 0.0 and not (tc_ref[i] > 0.0 and dh_ref[i] < c.clear_distance):
+            if (tc_cur[i] <= 0.0 and tc_ref[i] <= 0.0) or rng[i] > c.role_range:
                 self.done[i] = True                                  # past and clear
             elif rng[i] <= c.close_quarters or (rng[i] <= c.stand_on_range and tc_cur[i] > 0.0
                                                  and dh_cur[i] < c.stand_on_dcpa):
@@ -933,7 +934,12 @@ class RoleState:
         give = np.array([r in enc.GIVE_WAY for r in roles], bool)
         standing = np.array([r in enc.STAND_ON for r in roles], bool)
         risky = np.array(self.risky, bool)
-        self.duty = live & give & (risky | risk_ref) & (rng <= c.act_range)
+        # a duty begins within act_range and lasts until past and clear (an alteration that
+        # opens the range beyond act_range does not end it)
+        self.acting = [a or bool(x) for a, x in zip(self.acting, live & give
+                                                     & (risky | risk_ref)
+                                                     & (rng <= c.act_range))]
+        self.duty = live & np.array(self.acting, bool)
         if not self.duty.any():
             self.held = None
         self.stand = (live & standing & (risky | risk_cur) & ~np.array(self.triggered, bool)
