@@ -59,6 +59,10 @@ COUNTERPART = {"head_on": "head_on", "crossing_give_way": "crossing_stand_on",
                "overtaken": "overtaking", "none": "none"}
 """The situation the other ship should see (COLREG rules 13-15: each role has its mirror)."""
 
+PAIR_TYPES = {"crossing_give_way": "crossing", "crossing_stand_on": "crossing",
+              "overtaking": "overtaking", "overtaken": "overtaking"}
+"""The pair type of a counterpart situation (head-on and none are their own)."""
+
 SHIP_COLUMNS = ("policy", "suite", "case", "heading", "episode", "seed", "ship", "n_ships",
                 "collision", "reached_goal", "timeout", "steps", "min_separation", "judged",
                 "compliance", "mean_score", "hard_violation", "situations")
@@ -74,7 +78,7 @@ def pair_type(sa: str, sb: str) -> str:
     ``mismatch``."""
     if COUNTERPART.get(sa) != sb:
         return "mismatch"
-    return sa.split("_")[0] if sa.startswith(("crossing", "overtak")) else sa
+    return PAIR_TYPES.get(sa, sa)
 
 
 def _score(v) -> float:
@@ -288,6 +292,31 @@ def markdown(summary, pairs_by_type, per_case=None) -> str:
     return "\n".join(lines) + "\n"
 
 
+def read_rows(*dirs) -> tuple[list, list]:
+    """The ship and pair rows of ``ships.csv`` / ``pairs.csv`` in run directories ``dirs``
+    (numbers parsed; the pair type recomputed from the two situations), e.g. to tabulate
+    several runs together with :func:`summarise` and :func:`markdown`."""
+    ints = {"episode", "seed", "n_ships", "collision", "reached_goal", "timeout", "steps",
+            "judged", "compliance", "hard_violation", "roles_agree", "a_compliant",
+            "b_compliant", "a_hard_violation", "b_hard_violation", "compliant_sides"}
+    floats = {"heading", "min_separation", "mean_score", "a_score", "b_score"}
+
+    def parse(row):
+        return {k: int(v) if k in ints else float(v) if k in floats else v
+                for k, v in row.items()}
+
+    ships, pairs = [], []
+    for d in dirs:
+        with open(Path(d) / "ships.csv", encoding="utf-8") as f:
+            ships += [parse(r) for r in csv.DictReader(f)]
+        with open(Path(d) / "pairs.csv", encoding="utf-8") as f:
+            for r in csv.DictReader(f):
+                r = parse(r)
+                r["pair_type"] = pair_type(r["a_situation"], r["b_situation"])
+                pairs.append(r)
+    return ships, pairs
+
+
 # -- the run -----------------------------------------------------------------------------------
 @dataclass
 class MultiResult:
@@ -383,6 +412,7 @@ def run_multi_benchmark(policies, suites=MULTI_SUITES, episodes: int = 5, seed: 
     return MultiResult(files, summ, by_type, time.time() - t0)
 
 
-__all__ = ["COUNTERPART", "MULTI_SUITES", "MultiResult", "PAIR_COLUMNS", "SHIP_COLUMNS",
-           "markdown", "pair_summary", "pair_type", "plan", "run_multi_benchmark",
+__all__ = ["COUNTERPART", "MULTI_SUITES", "MultiResult", "PAIR_COLUMNS", "PAIR_TYPES",
+           "SHIP_COLUMNS", "markdown", "pair_summary", "pair_type", "plan", "read_rows",
+           "run_multi_benchmark",
            "selfplay_episodes", "summarise"]
