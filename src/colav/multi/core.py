@@ -146,6 +146,12 @@ class MultiShipCore:
                 raise ConfigError(f"colav.multi: n_ships must be >= 1, got {n_ships}")
         t = self.template
         self.config, self.reward_fn = t.config, t.reward_fn
+        from colav.rewards import _kernels as reward_kernels
+
+        if reward_kernels.MULTI_DEFAULT and t.reward_fn.compiled is None:
+            # compiled reward loops (numpy's bits here): the numpy path made ~40-110 small
+            # array calls per step, a quarter of a 16-ship step (docs/performance.md)
+            t.reward_fn.compiled = True
         self.observation_space, self.action_space = t.observation_space, t.action_space
         self.feature_names = t.feature_names
         self.n_seats = seats

@@ -15,10 +15,12 @@ step for every member:
 * the path term (Eq. 3.4.3) and the combination of Eq. 3.4.1 (collision override included).
 
 The numpy code stays the reference and the default (:data:`ENABLED`: the compiled path is
-opt-in, ``COLAV_NUMBA_REWARDS=1``). Every expression here mirrors the numpy one operation for operation, in the same order,
-and every sum is the sequential sum that ``np.bincount`` computes (from 0.0, one term after the
-other), so both give the same bits wherever numpy's ``exp``, ``cos``, ``sin``, ``arctan2``,
-``hypot`` and ``sqrt`` return libm's results (tests/test_rewards_kernels.py checks it).
+opt-in, ``COLAV_NUMBA_REWARDS=1``; the multi-ship core switches it on per design,
+:data:`MULTI_DEFAULT`). Every expression here mirrors the numpy one operation for operation, in
+the same order, and every sum is the sequential sum that ``np.bincount`` computes (from 0.0,
+one term after the other), so both give the same bits wherever numpy's ``exp``, ``cos``,
+``sin``, ``arctan2``, ``hypot`` and ``sqrt`` return libm's results
+(tests/test_rewards_kernels.py checks it).
 
 One kernel serves every design (``kind``) with one signature (the wrapper below normalises
 dtypes and layouts; no numba allocation routines are used), so the first env step after an
@@ -33,7 +35,7 @@ import os
 import numpy as np
 
 from colav.kernels import ENABLED as AVAILABLE
-from colav.kernels import _jit
+from colav.kernels import NUMPY_USES_LIBM, _jit
 
 ENABLED = AVAILABLE and os.environ.get("COLAV_NUMBA_REWARDS", "0") == "1"
 """Whether ``terms_batch`` runs the compiled loop: **opt-in** (``COLAV_NUMBA_REWARDS=1``, numba
@@ -43,7 +45,26 @@ time at the first step after an install, which the 10 s start-up limit cannot sp
 path (:meth:`~colav.rewards.base.RewardDesign.terms_batch_numpy`) is the default; the tests run
 both and check they give the same bits."""
 
-__all__ = ["AVAILABLE", "ENABLED", "KIND_GIVEN", "KIND_QUALITATIVE", "KIND_RISK", "N_PARAMS", "terms_rows"]
+
+def _numpy_exp_is_libm() -> bool:
+    """numpy's float64 ``exp`` loop gives libm's results on a fixed sample (the one function
+    of these loops that :data:`colav.kernels.NUMPY_USES_LIBM` does not check; numpy has its
+    own SIMD ``exp`` on AVX-512 CPUs)."""
+    v = np.random.default_rng(20240602).uniform(-40.0, 40.0, 512)
+    return np.exp(v).tolist() == [math.exp(t) for t in v.tolist()]
+
+
+EXACT = AVAILABLE and NUMPY_USES_LIBM and _numpy_exp_is_libm()
+"""Whether the compiled loops give the numpy path's bits here (numba present, numpy's
+``exp``, ``cos``, ``sin``, ``arctan2`` and ``hypot`` are libm's): where the multi-ship core
+(:class:`colav.multi.core.MultiShipCore`) runs them by default. ``COLAV_NUMBA_REWARDS=0``
+keeps it on numpy too."""
+
+MULTI_DEFAULT = EXACT and os.environ.get("COLAV_NUMBA_REWARDS", "") != "0"
+"""The multi-ship core's :attr:`~colav.rewards.base.RewardDesign.compiled` setting."""
+
+__all__ = ["AVAILABLE", "ENABLED", "EXACT", "KIND_GIVEN", "KIND_QUALITATIVE", "KIND_RISK",
+           "MULTI_DEFAULT", "N_PARAMS", "terms_rows"]
 
 KIND_GIVEN, KIND_QUALITATIVE, KIND_RISK = 0, 1, 2
 """``kind`` of :func:`terms_rows`: the colav terms (static, dynamic, λ) are given in rows 1, 2

@@ -15,12 +15,15 @@ own order (ray sums run over the rays in ray order, ship sums over the detected 
 order, both accumulated one term after the other), so member ``i`` of a batch equals that
 member evaluated alone, bit for bit.
 
-Compiled path (opt-in, ``COLAV_NUMBA_REWARDS=1`` with numba: :data:`colav.rewards._kernels.ENABLED`):
-``terms_batch`` runs the same arithmetic as compiled per-member loops
-(:mod:`colav.rewards._kernels`: one call per step instead of 40-110 small array calls) and
-gives the same bits; :meth:`RewardDesign.terms_batch_numpy`, the default, is the numpy
-reference it mirrors. It is off by default because its ~2 s of compile time at the first step
-after an install buys ~10 % of a single-env step (docs/performance.md).
+Compiled path (opt-in, ``COLAV_NUMBA_REWARDS=1`` with numba:
+:data:`colav.rewards._kernels.ENABLED`): ``terms_batch`` runs the same arithmetic as compiled
+per-member loops (:mod:`colav.rewards._kernels`: one call per step instead of 40-110 small
+array calls) and gives the same bits; :meth:`RewardDesign.terms_batch_numpy`, the default, is
+the numpy reference it mirrors. It is off by default because its ~2 s of compile time at the
+first step after an install buys ~10 % of a single-env step (docs/performance.md). A design's
+:attr:`RewardDesign.compiled` chooses per object: the multi-ship core (:mod:`colav.multi`),
+where the numpy path was a quarter of a 16-ship step, switches it on where it gives numpy's
+bits (:data:`colav.rewards._kernels.EXACT`).
 
 Shared path-following term (Eq. 3.4.3)
 
@@ -263,6 +266,10 @@ class RewardDesign:
         p[_kernels.P_R_EXISTS], p[_kernels.P_R_COLLISION] = cfg.r_exists, cfg.r_collision
         p[_kernels.P_LAM] = cfg.lam
         self._kernel_kind = _kernels.KIND_GIVEN
+        self.compiled: bool | None = None
+        """Whether :meth:`terms_batch` runs the compiled loops (True: numba must be present),
+        the numpy path (False), or what :data:`colav.rewards._kernels.ENABLED` says (None,
+        the default)."""
         """What the compiled path computes itself (:data:`colav.rewards._kernels.KIND_GIVEN`:
         only the path term and Eq. 3.4.1 around :meth:`colav_terms_batch`)."""
 
@@ -283,10 +290,10 @@ class RewardDesign:
     def terms_batch(self, bt: BatchTransition) -> BatchTerms:
         """Eq. 3.4.1 for every member; a member in collision gets ``r_coll`` as its total (and
         no existence term). The optional COLREG term (per-member state) is added last.
-        Compiled loops when :data:`colav.rewards._kernels.ENABLED` (opt-in,
-        ``COLAV_NUMBA_REWARDS=1``), else :meth:`terms_batch_numpy` (the default; the same
-        bits)."""
-        if _kernels.ENABLED:
+        Compiled loops when :attr:`compiled` is True, or it is None and
+        :data:`colav.rewards._kernels.ENABLED` (opt-in, ``COLAV_NUMBA_REWARDS=1``), else
+        :meth:`terms_batch_numpy` (the default; the same bits)."""
+        if _kernels.ENABLED if self.compiled is None else self.compiled:
             return self._terms_batch_compiled(bt)
         return self.terms_batch_numpy(bt)
 
