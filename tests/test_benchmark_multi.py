@@ -98,6 +98,8 @@ def test_shipped_agent_self_play_head_on_passes_port_to_port(tmp_path):
 def test_plan_seeds_and_errors():
     units = bm.plan(["imazu", "random"], episodes=3, seed=10, cases=["imazu-05", "random-0002"])
     assert units == [("imazu", "imazu-05", (10, 11, 12)), ("random", "random-0002", (12,))]
+    with pytest.raises(ConfigError, match="500 cases"):
+        bm.plan(["random"], 501, 0)
     with pytest.raises(ConfigError, match="unknown suite 'nope'"):
         bm.plan(["nope"], 1, 0)
     with pytest.raises(ConfigError, match="scenario cases"):

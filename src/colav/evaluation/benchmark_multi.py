@@ -54,6 +54,10 @@ from colav.config import ConfigError
 MULTI_SUITES = ("imazu", "random")
 """The suites ``--multi`` runs by default."""
 
+RANDOM_CASES = 500
+"""Cases of the random suite that :func:`colav.suites.find_case` (and so the multi-ship env)
+knows: the suite's default ``random_cases(episodes=500, seed=0)``."""
+
 COUNTERPART = {"head_on": "head_on", "crossing_give_way": "crossing_stand_on",
                "crossing_stand_on": "crossing_give_way", "overtaking": "overtaken",
                "overtaken": "overtaking", "none": "none"}
@@ -337,6 +341,10 @@ def plan(suites, episodes: int, seed: int, cases=None) -> list[tuple]:
             raise ConfigError(f"benchmark --multi: unknown suite {name!r}; valid: "
                               f"{', '.join(MULTI_SUITES)}")
         if name == "random":
+            if episodes > RANDOM_CASES:
+                raise ConfigError(f"benchmark --multi: the random suite has {RANDOM_CASES} "
+                                  f"cases for the multi-ship env (its seed-0 suite); got "
+                                  f"--episodes {episodes}")
             cs = load_suite("random", episodes=int(episodes))
             ids = [c.id for c in cs]
             for i, c in enumerate(ids):
