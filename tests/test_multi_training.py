@@ -262,3 +262,28 @@ def test_multi_agent_train_writes_checkpoints_resumes_and_ships(tmp_path):
     a = pol.act(obs)
     assert a.shape == (2,) and np.all(np.abs(a) <= 1.0)
     env.step(a)
+
+
+def test_cli_options_make_the_multi_config():
+    import argparse
+
+    from colav.commands.train import _multi_config, add_parser
+
+    parser = argparse.ArgumentParser()
+    add_parser(parser.add_subparsers())
+
+    def cfg(*extra):
+        return _multi_config(parser.parse_args(["train", "--multi-agent", "--out", "x",
+                                                *extra]))
+
+    assert cfg() == MultiTrainConfig(n_ships=4)
+    c = cfg("--roles", "learner, hold_course,learner", "--scenes", "3", "--ended", "scene")
+    assert c.n_ships == 3 and c.roles == ("learner", "hold_course", "learner")
+    assert c.scenes == 3 and c.ended == "scene"
+    assert cfg("--roles", "learner", "--ships", "2").roles == ("learner", "learner")
+    c = cfg("--multi-options", '{"offset_std": 100.0}')
+    assert c.core_kwargs()["scenario_options"] == {"offset_std": 100.0}
+    with pytest.raises(ConfigError, match="--multi-options"):
+        cfg("--multi-options", "{bad")
+    with pytest.raises(ConfigError, match="--ships"):
+        cfg("--multi-scenario", "coastal", "--roles", "learner")

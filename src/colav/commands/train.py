@@ -72,14 +72,14 @@ def _multi_config(args):
         raise ConfigError(f"--multi-options is not valid JSON: {exc}") from None
     if not isinstance(options, dict):
         raise ConfigError(f"--multi-options must be a JSON object, got {args.multi_options!r}")
-    roles = None
-    if args.roles:
-        roles = [r.strip() for r in args.roles.split(",")]
-        if len(roles) == 1:
-            roles = roles * (args.ships or 1) if args.ships else roles
+    roles = [r.strip() for r in args.roles.split(",")] if args.roles else None
     ships = args.ships
     if ships is None and args.multi_scenario == "sea":
         ships = len(roles) if roles and len(roles) > 1 else 4
+    if roles is not None and len(roles) == 1:  # one role for every seat
+        if ships is None:
+            raise ConfigError("--roles with a single role needs --ships N (one role per seat)")
+        roles = roles * ships
     return MultiTrainConfig(scenario=args.multi_scenario, n_ships=ships, roles=roles,
                             scenes=args.scenes, ended=args.ended, suite=args.suite,
                             case=args.case, heading=args.heading, area=args.area,
