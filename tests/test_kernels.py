@@ -9,6 +9,8 @@ import pytest
 from colav import kernels
 from colav.dynamics.cybership2 import VesselConfig, VesselModel
 from colav.guidance import batch as G
+from colav.sensing import _kernels as S_K
+from colav.sensing.sectors import SectorPooler
 from colav.world.path import Path, random_training_path
 
 _NUMBA = pytest.mark.skipif(not kernels.ENABLED, reason="numba not installed")
@@ -89,3 +91,44 @@ def test_path_tables_equal_numpy_reference():
         assert (p.length, p.ds) == (ref.length, ref.ds)
         for name in ("s_table", "x_table", "y_table", "angle_table"):
             assert np.array_equal(getattr(p, name), getattr(ref, name)), name
+
+
+@pytest.mark.skipif(not S_K.ENABLED, reason="numba not installed or numpy's sin/cos not libm's")
+@pytest.mark.parametrize("layout", [(180, 9, 10.0), (64, 7, 6.0), (36, 5, 3.0)])
+def test_sector_velocities_equal_numpy_reference(layout):
+    """colav.sensing._kernels.velocities = SectorPooler.velocities_batch_numpy bit for bit:
+    random scans with ties in the closest distance, no-return rays, a sector's closest ray
+    static or moving, members without any ship, and a NaN reading."""
+    n_rays, n_sectors, gamma_c = layout
+    pooler = SectorPooler(n_rays, n_sectors, gamma_c, 25.1, 1500.0)
+    rng = np.random.default_rng(11)
+    for n in (1, 3, 16, 40):
+        dist = np.where(rng.random((n, n_rays)) < 0.4, 1500.0,
+                        rng.choice([200.0, 350.0, 351.0, 900.0], (n, n_rays)))
+        moving = rng.random((n, n_rays)) < 0.5
+        moving[0] = False
+        vel = rng.normal(0.0, 6.0, (n, n_rays, 2))
+        psi = rng.uniform(-10.0, 10.0, n)
+        if n == 16:
+            dist[3, 5] = np.nan
+        ref = pooler.velocities_batch_numpy(psi, dist, vel, moving)
+        out = S_K.velocities(psi, dist, vel, moving, pooler.starts, pooler.sizes,
+                             pooler.centre)
+        assert np.array_equal(ref, out)
+        assert np.array_equal(pooler.velocities_batch(psi, dist, vel, moving), ref)
+        assert np.any(ref != 0.0) or n == 1
+    # a hand case: one ship return, the closest of its sector, seen with heading 0
+    pooler = SectorPooler(180, 9, 10.0, 25.1, 1500.0)
+    dist = np.full((1, 180), 1500.0)
+    bow = int(pooler.starts[4])                 # the bow sector's first ray
+    dist[0, bow] = 300.0
+    moving = np.zeros((1, 180), bool)
+    moving[0, bow] = True
+    vel = np.zeros((1, 180, 2))
+    vel[0, bow] = (-5.0, 0.0)                   # coming straight at the own ship (north-bound)
+    out = S_K.velocities(np.zeros(1), dist, vel, moving, pooler.starts, pooler.sizes,
+                         pooler.centre)
+    c = pooler.centre[4]                        # the bow sector's centre bearing (0 here)
+    assert abs(c) < 1e-12
+    assert out[0, 4, 1] == pytest.approx(5.0) and abs(out[0, 4, 0]) < 1e-10
+    assert not np.any(np.delete(out[0], 4, axis=0))  # every other sector reads (0, 0)

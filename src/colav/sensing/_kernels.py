@@ -6,6 +6,10 @@ r"""Compiled per-member loops of the sensing pipeline (see :mod:`colav.kernels`)
   per ray; no (member, obstacle, ray) pair arrays.
 * :func:`pool` = :meth:`colav.sensing.sectors.SectorPooler.pool_batch_numpy` (feasibility
   pooling): per (member, sector) loops over the sector's rays instead of padded row gathers.
+* :func:`velocities` = :meth:`colav.sensing.sectors.SectorPooler.velocities_batch_numpy`
+  (sector velocities): per (member, sector) the first closest ray, and its ship's velocity on
+  the sector's centre line (about 20 array calls, 0.2-0.4 ms at 16 members on a loaded
+  machine, in one call).
 
 Every floating-point expression is the numpy reference's, in the same order (the same libm
 ``atan2``/``asin``/``hypot``/``cos``/``sin``/``sqrt``; no fastmath); range culling settles
@@ -27,7 +31,7 @@ import numpy as np
 from colav import kernels as _kernels
 from colav.kernels import _jit
 
-__all__ = ["ENABLED", "POOL_ENABLED", "cast_rays", "pool"]
+__all__ = ["ENABLED", "POOL_ENABLED", "cast_rays", "pool", "velocities"]
 
 
 ENABLED = _kernels.ENABLED and _kernels.NUMPY_USES_LIBM
@@ -349,4 +353,42 @@ def cast_rays(x, y, psi, n_rays, max_range, circle_centers, circle_radii, circle
     iwork = np.empty(3 * n + 2 + nc + ns + 3 * n_rays, np.int64)
     _cast_rays(x, y, psi, n_rays, float(max_range), cc, cr, cm, sa, sb, sv, st, sm, has_t,
                has_v, *out, iwork, np.empty(2 * n_rays))
+    return out
+
+
+def _velocities(psi, x, moving, velocity, starts, sizes, centre, out):
+    for m in range(x.shape[0]):
+        for k in range(starts.shape[0]):
+            r0 = starts[k]
+            best, j = x[m, r0], r0
+            for r in range(r0 + 1, r0 + sizes[k]):  # argmin: the first of equal distance
+                if best != best:  # np.argmin: the first NaN
+                    break
+                if x[m, r] < best or x[m, r] != x[m, r]:
+                    best, j = x[m, r], r
+            if moving[m, j]:
+                phi = centre[k] + psi[m]
+                c, s = math.cos(phi), math.sin(phi)
+                vn, ve = velocity[m, j, 0], velocity[m, j, 1]
+                out[m, k, 0] = -vn * s + ve * c
+                out[m, k, 1] = -(vn * c + ve * s)
+
+
+_velocities = _jit(_velocities)
+
+
+def velocities(psi, distance, velocity, moving, starts, sizes, centre) -> np.ndarray:
+    """:meth:`colav.sensing.sectors.SectorPooler.velocities_batch_numpy`: the sector velocities
+    ``(N, D, 2)`` of the scans ``distance (N, R)``, ``velocity (N, R, 2)``, ``moving (N, R)``
+    seen with headings ``psi (N,)``, with the sector layout ``starts``, ``sizes`` (int64) and
+    the centre bearings ``centre`` ``(D,)``."""
+    x = np.ascontiguousarray(distance, dtype=np.float64)
+    n = x.shape[0]
+    mv = np.ascontiguousarray(moving, dtype=np.bool_).reshape(x.shape)
+    vel = np.ascontiguousarray(velocity, dtype=np.float64).reshape(n, x.shape[1], 2)
+    ps = np.ascontiguousarray(psi, dtype=np.float64).reshape(-1)
+    if ps.shape[0] != n:
+        raise ValueError(f"psi must have {n} headings, got {ps.shape[0]}")
+    out = np.zeros((n, len(starts), 2))
+    _velocities(ps, x, mv, vel, starts, sizes, centre, out)
     return out

@@ -229,7 +229,18 @@ class SectorPooler:
         """Sector velocities ``(N, D, 2)`` of the scans ``distance (N, R)``, ``velocity
         (N, R, 2)``, ``moving (N, R)`` seen with headings ``psi (N,)``: per member and sector
         the velocity of the obstacle returned by the sector's closest ray (the first one of
-        equal distance) if that is a target ship, else (0, 0)."""
+        equal distance) if that is a target ship, else (0, 0). The compiled loop
+        :func:`colav.sensing._kernels.velocities` where :data:`colav.sensing._kernels.ENABLED`
+        (numba, numpy's cos/sin are libm's), else :meth:`velocities_batch_numpy` (the
+        reference; the same bits)."""
+        if _K.ENABLED:
+            return _K.velocities(psi, distance, velocity, moving, self.starts, self.sizes,
+                                 self.centre)
+        return self.velocities_batch_numpy(psi, distance, velocity, moving)
+
+    def velocities_batch_numpy(self, psi: np.ndarray, distance: np.ndarray,
+                               velocity: np.ndarray, moving: np.ndarray) -> np.ndarray:
+        """:meth:`velocities_batch` in numpy (the reference)."""
         moving = np.asarray(moving, dtype=bool)
         n, d = moving.shape[0], self.n_sectors
         out = np.zeros((n, d, 2))
