@@ -5,6 +5,7 @@ Usage:
     python benchmarks/sbmpc_decision.py                    # 5 targets, 2000 decisions, 5 repeats
     python benchmarks/sbmpc_decision.py --targets 1,5,10   # several traffic sizes
     python benchmarks/sbmpc_decision.py --roles off        # the published cost only
+    python benchmarks/sbmpc_decision.py --clock cpu        # process CPU time (a loaded machine)
     COLAV_NUMBA=0 python benchmarks/sbmpc_decision.py      # the numpy reference prediction
 
 The scene: the own ship at 10 m/s on a straight route, targets 100-200 m long at 5-12 m/s
@@ -60,13 +61,17 @@ def duties_scene():
     return ShipState(0.0, 0.0, 0.0, 10.0), traffic
 
 
+CLOCK = [time.perf_counter]
+
+
 def _time(planner, own, traffic, decisions: int, repeats: int) -> list:
+    clock = CLOCK[0]
     runs = []
     for _ in range(repeats):
-        t0 = time.perf_counter()
+        t0 = clock()
         for _ in range(decisions):
             planner.plan(0.0, own, traffic, 0.0, 10.0)
-        runs.append((time.perf_counter() - t0) / decisions * 1e6)
+        runs.append((clock() - t0) / decisions * 1e6)
     return runs
 
 
@@ -77,7 +82,11 @@ def main() -> None:
     ap.add_argument("--repeats", type=int, default=5)
     ap.add_argument("--roles", choices=("on", "off"), default="on",
                     help="SBMPCConfig.colreg_roles (default on, the planner's default)")
+    ap.add_argument("--clock", choices=("wall", "cpu"), default="wall",
+                    help="wall (perf_counter, default) or this process's CPU time "
+                         "(process_time: for a machine shared with other work)")
     args = ap.parse_args()
+    CLOCK[0] = time.perf_counter if args.clock == "wall" else time.process_time
     from colav import kernels
     from colav.baselines.sbmpc import SBMPCConfig, SBMPCPlanner
 
@@ -92,7 +101,7 @@ def main() -> None:
         assert cmd.info.get("active"), "the benchmark scene must activate the planner"
         planner.reset()
         runs = _time(planner, own, traffic, args.decisions, args.repeats)
-        print(f"{k:3d} targets: {statistics.median(runs):8.1f} µs per decision "
+        print(f"{k:3d} targets ({args.clock}): {statistics.median(runs):8.1f} µs per decision "
               f"(median of {args.repeats}; best {min(runs):.1f})")
     if config.colreg_roles:
         own, traffic = duties_scene()
