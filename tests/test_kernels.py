@@ -132,3 +132,56 @@ def test_sector_velocities_equal_numpy_reference(layout):
     assert abs(c) < 1e-12
     assert out[0, 4, 1] == pytest.approx(5.0) and abs(out[0, 4, 0]) < 1e-10
     assert not np.any(np.delete(out[0], 4, axis=0))  # every other sector reads (0, 0)
+
+
+def _numpy_observation(X, nav, sd, sv, lam, scales, low, high):
+    """The numpy lines of BatchSim.evaluate's observation (the reference)."""
+    u_max, r_scale, cte_scale, rng, vscale = scales
+    obs = np.empty((X.shape[1], len(low)))
+    obs[:, 0] = X[3] / u_max
+    obs[:, 1] = X[4] / u_max
+    obs[:, 2] = X[5] / r_scale
+    obs[:, 3] = nav.cross_track_error / cte_scale
+    obs[:, 4] = nav.heading_error / np.pi
+    obs[:, 5] = nav.lookahead_heading_error / np.pi
+    n, d = sd.shape
+    feat = np.empty((n, 3 * d))
+    feat[:, 0::3] = 1.0 - sd / rng
+    feat[:, 1::3] = sv[..., 0] / vscale
+    feat[:, 2::3] = sv[..., 1] / vscale
+    obs[:, 6:-1] = feat
+    obs[:, -1] = lam
+    np.clip(obs, low, high, out=obs)
+    return obs.astype(np.float32)
+
+
+@_NUMBA
+def test_observation_equals_numpy_reference():
+    """colav.kernels.observation = the numpy assembly, clip and float32 cast bit for bit:
+    values inside and beyond the bounds, signed zeros on a zero bound, NaN."""
+    from colav.envs.colav_env import ColavEnv
+
+    env = ColavEnv()
+    low, high = env._low, env._high
+    cfg, sc = env.config, env.config.sensor
+    scales = np.array([cfg.u_max, cfg.yaw_rate_scale, cfg.cte_scale, sc.range,
+                       sc.velocity_scale])
+    rng = np.random.default_rng(5)
+    d = (len(low) - 7) // 3
+    for n in (1, 7, 33):
+        X = rng.normal(0.0, [[1e3], [1e3], [2.0], [8.0], [3.0], [0.2]], (6, n))
+        nav = G.NavArrays(*rng.normal(0.0, 2.0, (len(G.NavArrays.__slots__), n)))
+        nav.cross_track_error[:] = rng.normal(0.0, 300.0, n)
+        sd = rng.choice([0.0, 200.0, 1500.0, 1600.0, -0.0], (n, d))
+        sv = rng.normal(0.0, 12.0, (n, d, 2))
+        sv[0, 0] = (-0.0, 0.0)
+        lam = rng.uniform(-0.2, 1.2, n)
+        X[3, 0], X[4, 0] = -0.0, np.nan
+        ref = _numpy_observation(X, nav, sd, sv, lam, scales, low, high)
+        out = kernels.observation(X, nav, sd, sv, lam, scales, low, high)
+        assert out.dtype == np.float32 and out.shape == ref.shape
+        assert np.array_equal(ref, out, equal_nan=True)
+        assert np.array_equal(np.signbit(ref), np.signbit(out))
+        assert np.all((out[1:] >= low) & (out[1:] <= high))  # row 0 holds the NaN
+    with pytest.raises(ValueError, match="sectors"):
+        kernels.observation(X, nav, sd[:, :-1], sv[:, :-1], lam, scales, low, high)

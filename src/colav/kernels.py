@@ -546,3 +546,92 @@ def vessel_step(p: np.ndarray, X: np.ndarray, a0, a1, n_sub: int, h: float,
     _vessel_step(p, c(X, float), c(a0, float), c(a1, float), int(n_sub), float(h), bool(rk4),
                  out)
     return out
+
+
+def _vessel_rows(X, sv, P, Vel, H, body, others, verts, pos, vel, sverts):
+    for j in range(sv.shape[0]):
+        k = sv[j]
+        psi, u, v = X[2, j], X[3, j], X[4, j]
+        c, s = math.cos(psi), math.sin(psi)
+        P[k, 0], P[k, 1] = X[0, j], X[1, j]
+        Vel[k, 0] = u * c - v * s
+        Vel[k, 1] = u * s + v * c
+        H[k] = psi
+    for k in range(H.shape[0]):
+        c, s = math.cos(H[k]), math.sin(H[k])
+        for q in range(body.shape[1]):
+            bx, by = body[k, q, 0], body[k, q, 1]
+            verts[k, q, 0] = (c * bx - s * by) + P[k, 0]
+            verts[k, q, 1] = (s * bx + c * by) + P[k, 1]
+    for j in range(others.shape[0]):
+        for q in range(others.shape[1]):
+            o = others[j, q]
+            pos[j, q, 0], pos[j, q, 1] = P[o, 0], P[o, 1]
+            vel[j, q, 0], vel[j, q, 1] = Vel[o, 0], Vel[o, 1]
+            for e in range(body.shape[1]):
+                sverts[j, q, e, 0], sverts[j, q, e, 1] = verts[o, e, 0], verts[o, e, 1]
+
+
+_vessel_rows = _jit(_vessel_rows)
+
+
+def vessel_rows(X, sv, P, Vel, H, body, others, verts, pos, vel, sverts) -> None:
+    """The multi-ship core's vessel table and target-ship rows in one pass
+    (:meth:`colav.multi.core.MultiShipCore._vessels` for the steered vessels, then
+    ``_place``): vessel ``sv[j]`` gets member ``j``'s position, velocity over ground
+    (``R(psi) (u, v)``) and heading from ``X`` ``(6, n)``; every vessel's hull ``verts`` ``(V,
+    5, 2)`` from ``P``, ``H`` and its scaled outline ``body`` (the arithmetic of
+    :attr:`colav.world.obstacles.TargetShips.vertices`); member ``j``'s rows ``pos``, ``vel``,
+    ``sverts`` are the vessels ``others[j]``. Every array is written in place."""
+    _vessel_rows(np.ascontiguousarray(X, float), sv, P, Vel, H, body, others, verts, pos, vel,
+                 sverts)
+
+
+def _clip(v, lo, hi):
+    """numpy's float clip: ``MIN(MAX(v, lo), hi)`` with ``MAX(a, b) = a if isnan(a) or a > b
+    else b`` (numpy's ``_NPY_CLIP``; signed zeros and NaN as numpy gives them)."""
+    v = v if (v != v or v > lo) else lo
+    return v if (v != v or v < hi) else hi
+
+
+_clip = _jit(_clip)
+
+
+def _observation(X, cte, he, lhe, sd, sv, lam, p, low, high, out):
+    nd = sd.shape[1]
+    last = out.shape[1] - 1
+    for j in range(out.shape[0]):
+        out[j, 0] = np.float32(_clip(X[3, j] / p[0], low[0], high[0]))
+        out[j, 1] = np.float32(_clip(X[4, j] / p[0], low[1], high[1]))
+        out[j, 2] = np.float32(_clip(X[5, j] / p[1], low[2], high[2]))
+        out[j, 3] = np.float32(_clip(cte[j] / p[2], low[3], high[3]))
+        out[j, 4] = np.float32(_clip(he[j] / math.pi, low[4], high[4]))
+        out[j, 5] = np.float32(_clip(lhe[j] / math.pi, low[5], high[5]))
+        for k in range(nd):
+            c = 6 + 3 * k
+            out[j, c] = np.float32(_clip(1.0 - sd[j, k] / p[3], low[c], high[c]))
+            out[j, c + 1] = np.float32(_clip(sv[j, k, 0] / p[4], low[c + 1], high[c + 1]))
+            out[j, c + 2] = np.float32(_clip(sv[j, k, 1] / p[4], low[c + 2], high[c + 2]))
+        out[j, last] = np.float32(_clip(lam[j], low[last], high[last]))
+
+
+_observation = _jit(_observation)
+
+
+def observation(X, nav, sector_distance, sector_velocity, lam, scales, low, high) -> np.ndarray:
+    """The env observation ``(n, 7 + 3 D)`` float32 of :meth:`colav.sim.batch.BatchSim.evaluate`
+    in one pass: u / U_max, v / U_max, r / r_scale, cte / cte_scale, the heading errors / pi,
+    the sector features (:func:`colav.sensing.pipeline.sector_features_batch`), lambda,
+    clipped to ``[low, high]`` as ``np.clip`` and cast to float32. ``scales`` = (U_max,
+    r_scale, cte_scale, sensor range, velocity scale)."""
+    c = np.ascontiguousarray
+    n = X.shape[1]
+    if low.shape[0] != 7 + 3 * sector_distance.shape[1]:
+        raise ValueError(f"observation bounds of length {low.shape[0]} do not fit "
+                         f"{sector_distance.shape[1]} sectors")
+    out = np.empty((n, low.shape[0]), np.float32)
+    _observation(c(X, float), c(nav.cross_track_error, float), c(nav.heading_error, float),
+                 c(nav.lookahead_heading_error, float), c(sector_distance, float),
+                 c(sector_velocity, float), c(lam, float), c(scales, float), c(low, float),
+                 c(high, float), out)
+    return out

@@ -32,6 +32,7 @@ from typing import Any
 
 import numpy as np
 
+from colav import kernels
 from colav.config import ConfigError, override, to_dict
 from colav.dynamics.cybership2 import VesselState
 from colav.geometry import ship_outline
@@ -318,6 +319,26 @@ class MultiShipCore:
             self.P[self.replay], self.Vel[self.replay] = r.position, r.velocity
             self.H[self.replay] = r.heading
 
+    def _update_rows(self, t: float) -> None:
+        """:meth:`_vessels` then :meth:`_place`: in one compiled pass
+        (:func:`colav.kernels.vessel_rows`, the same bits) where numpy's sin/cos are libm's
+        and the members' rows are laid out for the vessels."""
+        sim = self.sim
+        o = self.others
+        if not (kernels.DYNAMICS_ENABLED and sim.pos.shape[1] == o.shape[1]):
+            self._vessels(t)
+            self._place()
+            return
+        if self.rships is not None:
+            r = self.rships
+            r.set_time(t)
+            self.P[self.replay], self.Vel[self.replay] = r.position, r.velocity
+            self.H[self.replay] = r.heading
+        if self.verts.shape != self.body.shape:
+            self.verts = np.empty_like(self.body)
+        kernels.vessel_rows(sim.X, self.steered_v, self.P, self.Vel, self.H, self.body, o,
+                            self.verts, sim.pos, sim.vel, sim.verts)
+
     def _place(self, first: bool = False) -> None:
         """Copy the vessels into every member's target-ship rows."""
         verts = _hulls(self.H, self.P, self.body)
@@ -371,8 +392,7 @@ class MultiShipCore:
         if done.any():
             sim.X[:, done] = self.frozen[:, done]
         t = float(sim.time[0])
-        self._vessels(t)
-        self._place()
+        self._update_rows(t)
         m = np.flatnonzero(self.active)
         ev = sim.evaluate(m, prev, A)
         term = ev.collision | ev.reached
@@ -384,8 +404,7 @@ class MultiShipCore:
             self.frozen[:, ended] = sim.X[:, ended]
             self.frozen[3:, ended] = 0.0
             sim.X[3:, ended] = 0.0
-            self._vessels(t)  # the stopped ships' zero velocity, for the record and rows
-            self._place()
+            self._update_rows(t)  # the stopped ships' zero velocity, for the record and rows
         if self._hist is not None:
             h = self._hist
             h[0].append(t)
@@ -418,20 +437,18 @@ class MultiShipCore:
     def _info_arrays(self, ev, lv, n, rows=None) -> dict:
         rows = lv if rows is None else rows[lv]
         nav = ev.nav
-        src = {"collision": ev.collision, "reached_goal": ev.reached, "progress": nav.progress,
-               "cross_track_error": nav.cross_track_error, "goal_distance": nav.goal_distance}
-        info = {}
-        for k, v in src.items():
-            out = np.zeros(n, bool if k in ("collision", "reached_goal") else float)
-            out[lv] = v[rows]
-            info[k] = out
-        info["time"] = np.full(n, float(self.sim.time[0]))
-        terms = {}
-        for k in ev.terms._fields:
-            out = np.zeros(n)
-            out[lv] = np.asarray(getattr(ev.terms, k), float)[rows]
-            terms[k] = out
-        info["reward_terms"] = terms
+        flags = np.zeros((2, n), bool)
+        flags[0, lv], flags[1, lv] = ev.collision[rows], ev.reached[rows]
+        nums = np.zeros((3, n))
+        nums[0, lv] = nav.progress[rows]
+        nums[1, lv] = nav.cross_track_error[rows]
+        nums[2, lv] = nav.goal_distance[rows]
+        info = {"collision": flags[0], "reached_goal": flags[1], "progress": nums[0],
+                "cross_track_error": nums[1], "goal_distance": nums[2],
+                "time": np.full(n, float(self.sim.time[0]))}
+        terms = np.zeros((len(ev.terms), n))
+        terms[:, lv] = np.array(ev.terms, float)[:, rows]
+        info["reward_terms"] = dict(zip(ev.terms._fields, terms))
         info["verdicts"] = [None] * n
         return info
 

@@ -142,6 +142,7 @@ class BatchSim:
         self._clear_xy = np.zeros((n, 2))
         self._clear_r = np.full(n, -np.inf)
         self.last: Evaluation | None = None
+        self._obs_scales = None  # (U_max, r scale, cte scale, range, velocity scale)
         self._packed: list = [[None] * 5 for _ in range(n)]
         self._tracks = _Tracks(n)
 
@@ -402,6 +403,15 @@ class BatchSim:
                              self.hull_length[m], member_transition)
         terms = self.reward_fn.terms_batch(bt)
         reached = nav.goal_distance <= cfg.goal_radius
+        if kernels.ENABLED:  # one compiled pass (the same bits as the numpy lines below)
+            if self._obs_scales is None:
+                self._obs_scales = np.array([cfg.u_max, cfg.yaw_rate_scale, cfg.cte_scale,
+                                             sc.range, sc.velocity_scale], float)
+            ev = Evaluation(m, nav, sensing, terms, collision, reached, kernels.observation(
+                X, nav, sensing.sector_distance, sensing.sector_velocity, terms.lam,
+                self._obs_scales, self._low, self._high))
+            self.last = ev
+            return ev
         obs = np.empty((len(m), self.n_features))
         obs[:, 0] = X[3] / cfg.u_max
         obs[:, 1] = X[4] / cfg.u_max
@@ -477,22 +487,26 @@ class BatchSim:
         edge cache that :meth:`sense` keeps). The one collision test of the env, the vector env
         and :meth:`colav.world.world.World.collision`."""
         x, y = X[0], X[1]
-        hull = self._hulls(m, X)
+        hull = None  # the own hulls, built when a candidate needs them (member by member)
         collision = np.zeros(len(m), bool)
         if circles is not None:
             cc, cr, cm = circles
             d = np.hypot(cc[:, 0] - x[cm], cc[:, 1] - y[cm])
             cand = np.flatnonzero(d < cr + self.hull_radius[m][cm])
             if cand.size:
+                hull = self._hulls(m, X)
                 hit = _circle_hull_overlap(cc[cand], cr[cand], hull[cm[cand]])
                 collision[cm[cand][hit]] = True
         if ship_cand is not None and len(ship_cand):
+            if hull is None:
+                hull = self._hulls(m, X)
             mi, si = ship_cand[:, 0], ship_cand[:, 1]
             hit = shapely.intersects(shapely.polygons(hull[mi]),
                                      shapely.polygons(self.verts[m[mi], si]))
             collision[mi[hit]] = True
         if self.has_land[m].any():
-            self._land_collision(m, x, y, hull, collision)
+            self._land_collision(m, x, y, self._hulls(m, X) if hull is None else hull,
+                                 collision)
         return collision
 
     @classmethod
