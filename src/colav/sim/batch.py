@@ -403,7 +403,9 @@ class BatchSim:
                              self.hull_length[m], member_transition)
         terms = self.reward_fn.terms_batch(bt)
         reached = nav.goal_distance <= cfg.goal_radius
-        if kernels.ENABLED:  # one compiled pass (the same bits as the numpy lines below)
+        if kernels.ENABLED and len(m) > 1:
+            # one compiled pass, the same bits as the numpy lines below (not for one member:
+            # the single env's start compiles nothing more)
             if self._obs_scales is None:
                 self._obs_scales = np.array([cfg.u_max, cfg.yaw_rate_scale, cfg.cte_scale,
                                              sc.range, sc.velocity_scale], float)
