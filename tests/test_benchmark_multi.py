@@ -52,6 +52,14 @@ def test_summarise_by_hand():
     assert s["pair_collision"] == 0.5 and s["pair_both_compliant"] == 0.0
     assert s["pair_roles_agree"] == 0.5
     assert s["min_separation"] == 0.0 and s["median_pair_separation"] == 150.0
+    for p, (sa, sb, ca, cb) in zip(pairs, [("head_on", "head_on", 1, 0),
+                                           ("head_on", "crossing_stand_on", 0, 0)]):
+        p.update(a_situation=sa, b_situation=sb, a_compliant=ca, b_compliant=cb,
+                 a_hard_violation=1 - ca, b_hard_violation=0)
+    sits = {r["situation"]: r for r in bm.situation_summary(pairs)}
+    assert sits["head_on"]["verdicts"] == 3 and sits["head_on"]["compliant"] == 1 / 3
+    assert sits["head_on"]["hard_violation"] == 1 / 3
+    assert sits["crossing_stand_on"]["verdicts"] == 1
     by = {r["pair_type"]: r for r in bm.pair_summary(pairs)}
     assert by["head_on"]["sides_1"] == 1 and by["mismatch"]["collisions"] == 1
     md = bm.markdown([s], bm.pair_summary(pairs), bm.summarise(ships, pairs,

@@ -31,7 +31,9 @@ Written into ``out``:
     situations are each other's counterpart: head-on/head-on, give-way/stand-on,
     overtaking/overtaken, none/none);
 ``summary.json``
-    per policy x suite (:func:`summarise`), per policy x suite x pair type and per case;
+    per policy x suite (:func:`summarise`), per policy x suite x pair type
+    (:func:`pair_summary`), per situation as each bridge judged it (:func:`situation_summary`)
+    and per case;
 ``selfplay.md``
     the tables of :func:`markdown`;
 ``multi_config.json``
@@ -250,12 +252,27 @@ def pair_summary(pair_rows) -> list[dict]:
     return out
 
 
+def situation_summary(pair_rows) -> list[dict]:
+    """Per policy x suite x situation (as one bridge judged it): verdicts, the share
+    compliant and the share with a hard violation (both sides of every pair counted)."""
+    groups: dict = {}
+    for p in pair_rows:
+        for side in ("a", "b"):
+            key = (p["policy"], p["suite"], p[f"{side}_situation"])
+            groups.setdefault(key, []).append((p[f"{side}_compliant"],
+                                               p[f"{side}_hard_violation"]))
+    return [{"policy": pol, "suite": suite, "situation": sit, "verdicts": len(v),
+             "compliant": _frac(c for c, _ in v), "hard_violation": _frac(h for _, h in v)}
+            for (pol, suite, sit), v in sorted(groups.items())]
+
+
 def _pct(x) -> str:
     return "–" if x != x else f"{100 * x:.0f} %"
 
 
-def markdown(summary, pairs_by_type, per_case=None) -> str:
-    """The self-play tables: per policy x suite, per pair type and (``per_case``) per case."""
+def markdown(summary, pairs_by_type, per_case=None, situations=None) -> str:
+    """The self-play tables: per policy x suite, per pair type, (``situations``) per situation
+    and (``per_case``) per case."""
     lines = ["| policy | suite | episodes | ships | episodes with a collision | ships collided "
              "| ships compliant | episodes all compliant | mean score | pairs both compliant "
              "| roles agree | min / median pair clearance [m] |",
@@ -275,6 +292,13 @@ def markdown(summary, pairs_by_type, per_case=None) -> str:
         lines.append(f"| {r['policy']} | {r['suite']} | {r['pair_type']} | {r['pairs']} | "
                      f"{r['collisions']} | {r['sides_2']} | {r['sides_1']} | {r['sides_0']} | "
                      f"{r['min_separation']:.0f} / {r['median_separation']:.0f} |")
+    if situations:
+        lines += ["", "| policy | suite | situation (own bridge) | verdicts | compliant | "
+                  "hard violation |", "|---|---|---|---:|---:|---:|"]
+        for r in situations:
+            lines.append(f"| {r['policy']} | {r['suite']} | {r['situation']} | "
+                         f"{r['verdicts']} | {_pct(r['compliant'])} | "
+                         f"{_pct(r['hard_violation'])} |")
     if per_case:
         pols = list(dict.fromkeys(r["policy"] for r in per_case))
         rows: dict = {}
@@ -407,10 +431,11 @@ def run_multi_benchmark(policies, suites=MULTI_SUITES, episodes: int = 5, seed: 
              "markdown": d / "selfplay.md", "config": d / "multi_config.json"}
     _write_csv(files["ships"], SHIP_COLUMNS, ships)
     _write_csv(files["pairs"], PAIR_COLUMNS, pairs)
+    sits = situation_summary(pairs)
     files["summary"].write_text(json.dumps(
-        {"summary": summ, "pair_types": by_type, "cases": per_case}, indent=1,
-        default=float).replace("NaN", "null"), encoding="utf-8")
-    files["markdown"].write_text(markdown(summ, by_type, per_case), encoding="utf-8")
+        {"summary": summ, "pair_types": by_type, "situations": sits, "cases": per_case},
+        indent=1, default=float).replace("NaN", "null"), encoding="utf-8")
+    files["markdown"].write_text(markdown(summ, by_type, per_case, sits), encoding="utf-8")
     files["config"].write_text(json.dumps(
         {"policies": policies, "suites": suites, "episodes": int(episodes), "seed": int(seed),
          "headings": [float(h) for h in headings], "exact": bool(exact),
@@ -421,6 +446,6 @@ def run_multi_benchmark(policies, suites=MULTI_SUITES, episodes: int = 5, seed: 
 
 
 __all__ = ["COUNTERPART", "MULTI_SUITES", "MultiResult", "PAIR_COLUMNS", "PAIR_TYPES",
-           "SHIP_COLUMNS", "markdown", "pair_summary", "pair_type", "plan", "read_rows",
-           "run_multi_benchmark",
-           "selfplay_episodes", "summarise"]
+           "RANDOM_CASES", "SHIP_COLUMNS", "markdown", "pair_summary", "pair_type", "plan",
+           "read_rows", "run_multi_benchmark", "selfplay_episodes", "situation_summary",
+           "summarise"]
