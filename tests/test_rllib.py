@@ -5,8 +5,8 @@ extra: ``/work/rayvenv/bin/python -m pytest -m slow tests/test_rllib.py``)."""
 from __future__ import annotations
 
 import argparse
+import ast
 import json
-import subprocess
 import sys
 
 import numpy as np
@@ -124,17 +124,19 @@ def test_missing_ray_names_the_extra(monkeypatch, tmp_path, capsys):
     assert "distributed" in capsys.readouterr().err
 
 
-def test_module_runs_with_help_and_imports_no_ray():
-    code = ("import runpy, sys\n"
-            "sys.argv = ['colav.training.rllib', '--help']\n"
-            "try:\n"
-            "    runpy.run_module('colav.training.rllib', run_name='__main__')\n"
-            "except SystemExit as e:\n"
-            "    assert e.code == 0, e.code\n"
-            "assert not [m for m in sys.modules if m.split('.')[0] == 'ray']\n")
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
-                       check=True)
-    assert "--address" in r.stdout and "--workers" in r.stdout and "--mapping" in r.stdout
+def test_help_and_no_module_level_ray_import(capsys):
+    with pytest.raises(SystemExit) as exc:
+        rllib._parser().parse_args(["--help"])
+    assert exc.value.code == 0
+    text = capsys.readouterr().out
+    assert "--address" in text and "--workers" in text and "--mapping" in text
+    # ray and torch only inside functions: no top-level import statement names them
+    tree = ast.parse(open(rllib.__file__, encoding="utf-8").read())
+    top = [n for n in tree.body if isinstance(n, (ast.Import, ast.ImportFrom))]
+    names = [a.name for n in top if isinstance(n, ast.Import) for a in n.names]
+    names += [n.module for n in top if isinstance(n, ast.ImportFrom)]
+    assert not [m for m in names if m.split(".")[0] in ("ray", "torch")], names
+    assert "colav.config" in names  # the check sees the module's imports
 
 
 # -- slow: a local Ray head with 2 env runners -----------------------------------------------
