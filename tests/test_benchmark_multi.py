@@ -27,7 +27,7 @@ def test_pair_type_from_both_bridges():
 
 
 def _ship(case, ep, ship, collision=0, compliance=1, score=1.0):
-    return {"policy": "p", "suite": "imazu", "case": case, "heading": 0.0, "episode": ep,
+    return {"policy": "p", "suite": "imazu", "case": case, "heading": 0.0, "seed": ep,
             "ship": ship, "collision": collision, "reached_goal": 1 - collision,
             "compliance": compliance, "mean_score": score}
 

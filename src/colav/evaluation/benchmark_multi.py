@@ -197,7 +197,8 @@ def _mean(values) -> float:
 
 
 def summarise(ship_rows, pair_rows, keys=("policy", "suite")) -> list[dict]:
-    """One row per group of ``keys``: episodes, ship-episodes, the share of episodes with any
+    """One row per group of ``keys``: episodes (one per case, heading and seed, so runs
+    with other seeds can be tabulated together), ship-episodes, the share of episodes with any
     collision, the ships' collision / goal / compliance rates, the share of episodes in which
     every ship complied, the mean score, and the pairs' collision, both-sides-compliant and
     roles-agree rates, the smallest and the median pair clearance [m]."""
@@ -210,7 +211,7 @@ def summarise(ship_rows, pair_rows, keys=("policy", "suite")) -> list[dict]:
     for key, (ships, pairs) in groups.items():
         eps: dict = {}
         for r in ships:
-            eps.setdefault((r["case"], r["heading"], r["episode"]), []).append(r)
+            eps.setdefault((r["case"], r["heading"], r["seed"]), []).append(r)
         ns, npairs = len(ships), len(pairs)
         sep = [p["min_separation"] for p in pairs]
         out.append({
