@@ -59,6 +59,11 @@ def _run_multi(args) -> int:
     suites = list(dict.fromkeys(_flat(args.suite))) or list(MULTI_SUITES)
     headings = list(dict.fromkeys(_flat(args.heading))) or [0.0]
     cases = [c.strip() for c in args.cases.split(",") if c.strip()] if args.cases else None
+    unused = [flag for flag, on in (("--jobs", args.jobs != 1), ("--resume", args.resume),
+                                    ("--preset", args.preset != "colav")) if on]
+    if unused:
+        print(f"note: --multi runs in one process with the colav judge preset and does not "
+              f"resume; ignored: {', '.join(unused)}")
     try:
         res = run_multi_benchmark(policies, suites, episodes=args.episodes, seed=args.seed,
                                   out=args.out, headings=headings, exact=args.exact,
