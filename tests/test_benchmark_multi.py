@@ -64,7 +64,7 @@ def test_summarise_by_hand():
     assert by["head_on"]["sides_1"] == 1 and by["mismatch"]["collisions"] == 1
     md = bm.markdown([s], bm.pair_summary(pairs), bm.summarise(ships, pairs,
                                                              ("policy", "suite", "case")))
-    assert "| p | imazu | 2 | 4 | 50 % | 50 % | 25 % | 0 % | 0.50 | 0 % | 50 % | 0 / 150 |" \
+    assert "| p | imazu | 2 | 4 | 50 % | 50 % | 50 % | 25 % | 0 % | 0.50 | 0 % | 50 % | 0 / 150 |" \
         in md
     assert "| a | 2 | 50 % / 25 % / 0 % |" in md
 

@@ -275,14 +275,15 @@ def markdown(summary, pairs_by_type, per_case=None, situations=None) -> str:
     """The self-play tables: per policy x suite, per pair type, (``situations``) per situation
     and (``per_case``) per case."""
     lines = ["| policy | suite | episodes | ships | episodes with a collision | ships collided "
-             "| ships compliant | episodes all compliant | mean score | pairs both compliant "
-             "| roles agree | min / median pair clearance [m] |",
-             "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+             "| ships at goal | ships compliant | episodes all compliant | mean score | pairs "
+             "both compliant | roles agree | min / median pair clearance [m] |",
+             "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for r in summary:
         lines.append(
             f"| {r['policy']} | {r['suite']} | {r['episodes']} | {r['ships']} | "
             f"{_pct(r['episode_collision'])} | {_pct(r['ship_collision'])} | "
-            f"{_pct(r['ship_compliance'])} | {_pct(r['episode_compliance'])} | "
+            f"{_pct(r['ship_goal'])} | {_pct(r['ship_compliance'])} | "
+            f"{_pct(r['episode_compliance'])} | "
             f"{r['mean_score']:.2f} | {_pct(r['pair_both_compliant'])} | "
             f"{_pct(r['pair_roles_agree'])} | {r['min_separation']:.0f} / "
             f"{r['median_pair_separation']:.0f} |")
