@@ -380,12 +380,13 @@ class BatchSim:
         collision = self.collide(m, X, circles, ship_cand)
         # reward and observation
         st = X.T
-        ship_off = np.concatenate([[0], np.cumsum(self.nships[m])])
-        if valid is not None:
-            if len(m) == self.n:
-                ship_pos, ship_vel = self.pos[valid], self.vel[valid]
-            else:
-                ship_pos, ship_vel = self.pos[m][valid], self.vel[m][valid]
+        ship_off = np.zeros(len(m) + 1, np.intp)
+        np.cumsum(self.nships[m], out=ship_off[1:])
+        if valid is not None:  # pos[valid] (C order), by np.compress: a third of its cost
+            vf = valid.reshape(-1)
+            pos, vel = (self.pos, self.vel) if len(m) == self.n else (self.pos[m], self.vel[m])
+            ship_pos = np.compress(vf, pos.reshape(-1, 2), axis=0)
+            ship_vel = np.compress(vf, vel.reshape(-1, 2), axis=0)
         else:
             ship_pos = ship_vel = np.zeros((0, 2))
         act = action[m]
