@@ -830,12 +830,9 @@ class RoleState:
        velocity) -- what :class:`colav.baselines.rules.RulesPlanner` latches.
     2. **Give-way** (head-on, crossing give-way, overtaking), with a duty (begun once the
        target is within ``act_range`` with a risk latched or a risk now on the guidance
-       velocity; it lasts until the target is past and clear): at the first give-way plan,
-       keeping the guidance and any behaviour that is not readily apparent (predicted course
-       turn from the present course below ``min_alteration``; speed factor above
-       ``apparent_speed``, except when overtaking) break a constraint (afterwards the hold
-       keeps the action: re-testing the turn from the course already altered would push
-       the offset ever larger, random suite R4); in
+       velocity; it lasts until the target is past and clear): keeping the
+       guidance and any behaviour that is not readily apparent (predicted course turn below
+       ``min_alteration``, speed factor above ``apparent_speed``) break a constraint; in
        head-on and crossing so does a port offset (rules 14, 15 as the judge reads them), and
        a behaviour whose prediction crosses a starboard crosser's course line ahead of it
        (rule 15). The chosen action is **held** (no smaller offset on its side, no higher
@@ -974,12 +971,11 @@ class RoleState:
             # an overtaking ship slowed behind the other never passes it: only a course
             # alteration is its apparent action, and its speed is not held (§2.9, R2)
             by_course = duty_roles == {enc.OVERTAKING}
-            if self.held is None:  # the first action; afterwards the hold keeps it
-                turn = np.abs((ochi - own.course + math.pi) % TWO_PI - math.pi).max(axis=1)
-                apparent = turn >= math.radians(c.min_alteration) - 1e-9
-                if not by_course:
-                    apparent |= speed <= c.apparent_speed + 1e-9
-                broken += ~apparent
+            turn = np.abs((ochi - own.course + math.pi) % TWO_PI - math.pi).max(axis=1)
+            apparent = turn >= math.radians(c.min_alteration) - 1e-9
+            if not by_course:
+                apparent |= speed <= c.apparent_speed + 1e-9
+            broken += ~apparent
             if duty_roles & {enc.HEAD_ON, enc.CROSSING_GIVE_WAY}:
                 broken += chi < 0.0                                   # rules 14, 15
             for i in np.flatnonzero(self.duty):
