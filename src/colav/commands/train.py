@@ -1,6 +1,7 @@
 """``colav train``: train a PPO agent (thesis hyperparameters by default), or resume a run;
 ``--multi-agent``: one parameter-shared policy for every learner seat of multi-ship scenes
-(:mod:`colav.training.multi_vec`)."""
+(:mod:`colav.training.multi_vec`); ``--engine rllib``: Ray RLlib's PPO on the multi-ship env
+(:mod:`colav.training.rllib`, docs/distributed.md)."""
 
 from __future__ import annotations
 
@@ -20,6 +21,10 @@ def _positive_int(text: str) -> int:
 
 
 def _run(args) -> int:
+    if args.engine == "rllib":
+        from colav.training.rllib import main as rllib_main
+
+        return rllib_main(args)
     from colav.config import ConfigError
     from colav.training import TrainConfig, resume, train
     from colav.training.ppo import RunFinishedError
@@ -186,4 +191,12 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
     m.add_argument("--multi-options", default=None,
                    help='JSON scenario options, e.g. \'{"start_distance": [3000, 4000]}\' '
                         "(SeaConfig fields for sea)")
+    p.add_argument("--engine", default="sb3", choices=["sb3", "rllib"],
+                   help="sb3 = Stable-Baselines3 PPO in this process (single-agent, or "
+                        "--multi-agent); rllib = Ray RLlib PPO on the multi-ship env "
+                        "(colav.multi), locally or on a cluster with --address; needs the "
+                        "distributed extra (docs/distributed.md)")
+    from colav.training.rllib import add_arguments as rllib_arguments
+
+    rllib_arguments(p)
     p.set_defaults(func=_run)
