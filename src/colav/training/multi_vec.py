@@ -43,7 +43,6 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import math
 import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
@@ -56,8 +55,8 @@ from stable_baselines3.common.vec_env.base_vec_env import VecEnv
 
 from colav.config import ConfigError
 from colav.envs.wrappers import EPISODE_KEYS
-from colav.episode_stats import sample_statistics
 from colav.rewards.base import TERM_NAMES
+from colav.training.sb3_vec import episode_row
 
 ENDED_MODES = ("mask", "scene")
 
@@ -187,19 +186,8 @@ class MultiSeatVecEnv(VecEnv):
         return obs
 
     def _episode_info(self, i: int, collision: bool, reached: bool, truncated: bool) -> dict:
-        t = int(self._t[i])
-        b = self._buf
-        st = sample_statistics(cte=b["cte"][i, :t + 1], progress=b["progress"][i, :t + 1],
-                               rewards=b["reward"][i, :t],
-                               reward_terms={k: b[k][i, :t] for k in TERM_NAMES},
-                               collision=collision, reached_goal=reached, truncated=truncated)
-        ep = {"r": round(float(np.sum(b["reward"][i, :t])), 6), "l": t,
-              "t": round(time.time() - self._t0, 6)}
-        d = st["min_obstacle_distance"]
-        stats = {"collision": int(st["collision"]), "reached_goal": int(st["reached_goal"]),
-                 "progress": st["progress"], "mean_abs_cte": st["mean_abs_cte"],
-                 "min_obstacle_distance": d if math.isfinite(d) else -1.0,
-                 **{f"r_{k}": st[f"r_{k}"] for k in TERM_NAMES}}
+        ep, stats = episode_row(self._buf, i, int(self._t[i]), self._t0, collision, reached,
+                                truncated)
         if self._writers is not None:
             self._writers[i].write_row({**ep, **stats})
         return {**stats, "episode": ep, "TimeLimit.truncated": bool(truncated)}
@@ -361,31 +349,18 @@ def _log_ghosts(run_dir: Path, venv: MultiSeatVecEnv) -> None:
 
 def _fit_multi(cfg, multi: MultiTrainConfig, hp: dict, run_dir: Path, scenes: int) -> Path:
     import torch
-    from stable_baselines3 import PPO
     from stable_baselines3.common.utils import set_random_seed
 
-    from colav.training.callbacks import ColavCallback
-    from colav.training.config import _policy_kwargs
-    from colav.training.ppo import _PPO_KEYS, _learn, warm_start, warm_start_model
+    from colav.training.ppo import learn_from_start, new_model
 
     torch.set_num_threads(cfg.torch_threads)
     set_random_seed(cfg.seed)
     venv = make_multi_vec_env(cfg, multi, run_dir, 0, scenes)
     venv.seed(cfg.seed)
     try:
-        kwargs = {k: hp[k] for k in _PPO_KEYS if k in hp}
-        policy_kwargs = _policy_kwargs(hp["policy_kwargs"]) if "policy_kwargs" in hp else None
-        model = PPO(hp.get("policy", "MlpPolicy"), venv, seed=cfg.seed, device="cpu",
-                    tensorboard_log=str(run_dir / "tb"), policy_kwargs=policy_kwargs,
-                    rollout_buffer_class=MaskedRolloutBuffer, verbose=0, **kwargs)
+        model = new_model(cfg, hp, venv, run_dir, rollout_buffer_class=MaskedRolloutBuffer)
         _link(model, venv)
-        if cfg.init_policy is not None:
-            warm_start(model, cfg.init_policy, cfg.init_log_std, cfg.init_thrust_scale)
-        if cfg.init_model is not None:
-            warm_start_model(model, cfg.init_model)
-        cb = ColavCallback(run_dir, int(cfg.total_timesteps), cfg.checkpoint_freq,
-                           cfg.progress_bar, cfg.stop_rule, cfg.stop_window, cfg.plateau_tol)
-        _learn(model, cb, int(cfg.total_timesteps), run_dir, reset=True)
+        learn_from_start(model, cfg, run_dir)
         _log_ghosts(run_dir, venv)
     finally:
         venv.close()

@@ -337,21 +337,35 @@ def _fit_new(cfg: TrainConfig, hp: dict, run_dir: Path) -> Path:
     set_random_seed(cfg.seed)
     venv = make_vec_env(cfg, int(cfg.n_envs), run_dir, segment=0)
     try:
-        kwargs = {k: hp[k] for k in _PPO_KEYS if k in hp}
-        policy_kwargs = _policy_kwargs(hp["policy_kwargs"]) if "policy_kwargs" in hp else None
-        model = PPO(hp.get("policy", "MlpPolicy"), venv, seed=cfg.seed, device="cpu",
-                    tensorboard_log=str(run_dir / "tb"), policy_kwargs=policy_kwargs,
-                    verbose=0, **kwargs)
-        if cfg.init_policy is not None:
-            warm_start(model, cfg.init_policy, cfg.init_log_std, cfg.init_thrust_scale)
-        if cfg.init_model is not None:
-            warm_start_model(model, cfg.init_model)
-        cb = ColavCallback(run_dir, int(cfg.total_timesteps), cfg.checkpoint_freq,
-                           cfg.progress_bar, cfg.stop_rule, cfg.stop_window, cfg.plateau_tol)
-        _learn(model, cb, int(cfg.total_timesteps), run_dir, reset=True)
+        model = new_model(cfg, hp, venv, run_dir)
+        learn_from_start(model, cfg, run_dir)
     finally:
         venv.close()
     return run_dir
+
+
+def new_model(cfg: TrainConfig, hp: dict, venv, run_dir: Path, **ppo_kwargs) -> PPO:
+    """A fresh PPO model of the hyperparameters ``hp`` on ``venv`` (CPU, TensorBoard log in
+    ``run_dir/tb``), with the warm start of ``cfg`` applied; ``ppo_kwargs`` go to PPO as well
+    (e.g. ``rollout_buffer_class``)."""
+    kwargs = {k: hp[k] for k in _PPO_KEYS if k in hp}
+    policy_kwargs = _policy_kwargs(hp["policy_kwargs"]) if "policy_kwargs" in hp else None
+    model = PPO(hp.get("policy", "MlpPolicy"), venv, seed=cfg.seed, device="cpu",
+                tensorboard_log=str(run_dir / "tb"), policy_kwargs=policy_kwargs,
+                verbose=0, **kwargs, **ppo_kwargs)
+    if cfg.init_policy is not None:
+        warm_start(model, cfg.init_policy, cfg.init_log_std, cfg.init_thrust_scale)
+    if cfg.init_model is not None:
+        warm_start_model(model, cfg.init_model)
+    return model
+
+
+def learn_from_start(model: PPO, cfg: TrainConfig, run_dir: Path) -> None:
+    """Train ``model`` from step 0 to ``cfg.total_timesteps`` with the run's callback
+    (checkpoints, statistics, progress, stop rule)."""
+    cb = ColavCallback(run_dir, int(cfg.total_timesteps), cfg.checkpoint_freq,
+                       cfg.progress_bar, cfg.stop_rule, cfg.stop_window, cfg.plateau_tol)
+    _learn(model, cb, int(cfg.total_timesteps), run_dir, reset=True)
 
 
 def train(cfg: TrainConfig, out_dir) -> Path:

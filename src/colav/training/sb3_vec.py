@@ -103,21 +103,9 @@ class SB3ColavVecEnv(VecEnv):
         infos = [{} for _ in range(n)]
         for i in ended:
             fi = final[i]
-            t = int(self._t[i])
-            b = self._buf
-            st = sample_statistics(cte=b["cte"][i, :t + 1], progress=b["progress"][i, :t + 1],
-                                   rewards=b["reward"][i, :t],
-                                   reward_terms={k: b[k][i, :t] for k in TERM_NAMES},
-                                   collision=fi["collision"], reached_goal=fi["reached_goal"],
-                                   truncated=bool(trunc[i] and not term[i]),
-                                   obstacle_dist=b["dist"][i, :t + 1])
-            ep = {"r": round(float(np.sum(b["reward"][i, :t])), 6), "l": t,
-                  "t": round(time.time() - self._t0, 6)}
-            d = st["min_obstacle_distance"]
-            stats = {"collision": int(st["collision"]), "reached_goal": int(st["reached_goal"]),
-                     "progress": st["progress"], "mean_abs_cte": st["mean_abs_cte"],
-                     "min_obstacle_distance": d if math.isfinite(d) else -1.0,
-                     **{f"r_{k}": st[f"r_{k}"] for k in TERM_NAMES}}
+            ep, stats = episode_row(self._buf, i, int(self._t[i]), self._t0,
+                                    fi["collision"], fi["reached_goal"],
+                                    bool(trunc[i] and not term[i]), with_distance=True)
             out = dict(fi)
             out.update(stats)
             out["episode"] = ep
@@ -157,3 +145,25 @@ class SB3ColavVecEnv(VecEnv):
 
     def get_images(self):
         return [None for _ in range(self.num_envs)]
+
+
+def episode_row(b: dict, i: int, t: int, t0: float, collision, reached, truncated: bool,
+                with_distance: bool = False) -> tuple[dict, dict]:
+    """Monitor's ``episode`` entry (``r``, ``l``, ``t``) and the episode statistics (the
+    :class:`~colav.episode_stats.EpisodeStats` keys) of slot ``i``'s episode of ``t`` steps,
+    from the per-step buffers ``b`` (``cte``, ``progress``, ``reward``, the reward terms and,
+    ``with_distance``, ``dist``: the obstacle distance of every step; else the statistic is
+    computed without it)."""
+    st = sample_statistics(cte=b["cte"][i, :t + 1], progress=b["progress"][i, :t + 1],
+                           rewards=b["reward"][i, :t],
+                           reward_terms={k: b[k][i, :t] for k in TERM_NAMES},
+                           collision=collision, reached_goal=reached, truncated=truncated,
+                           **({"obstacle_dist": b["dist"][i, :t + 1]} if with_distance else {}))
+    ep = {"r": round(float(np.sum(b["reward"][i, :t])), 6), "l": t,
+          "t": round(time.time() - t0, 6)}
+    d = st["min_obstacle_distance"]
+    stats = {"collision": int(st["collision"]), "reached_goal": int(st["reached_goal"]),
+             "progress": st["progress"], "mean_abs_cte": st["mean_abs_cte"],
+             "min_obstacle_distance": d if math.isfinite(d) else -1.0,
+             **{f"r_{k}": st[f"r_{k}"] for k in TERM_NAMES}}
+    return ep, stats
