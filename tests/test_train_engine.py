@@ -45,3 +45,23 @@ def test_import_colav_training_is_light():
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          check=True).stdout.strip()
     assert out == "False"
+
+
+def test_shipped_multi_agent_command_rebuilds_the_multi_config():
+    """The command that ship.py records for a multi-agent run parses back to the run's
+    ``multi`` section (scenario, seats, roles, scenes, ended, options)."""
+    import shlex
+
+    from colav.commands.train import _multi_config
+    from colav.training.ship import multi_agent_options
+
+    multi = {"scenario": "sea", "n_ships": 3, "roles": ["learner", "learner", "sbmpc"],
+             "scenes": 8, "ended": "scene", "suite": None, "case": None, "heading": 0.0,
+             "area": None, "scenario_options": {"start_distance": [3000, 4000]}}
+    argv = ["train", "--out", "x"] + shlex.split(multi_agent_options(multi))
+    args = build_parser().parse_args(argv)
+    assert args.multi_agent
+    got = _multi_config(args)
+    assert (got.scenario, got.n_ships, tuple(got.roles), got.scenes, got.ended) == (
+        "sea", 3, ("learner", "learner", "sbmpc"), 8, "scene")
+    assert got.scenario_options == {"start_distance": [3000, 4000]}

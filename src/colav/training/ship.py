@@ -78,6 +78,26 @@ def _timing_from_log(log: Path, steps: int) -> dict:
             "source": "train.log (checkpoint before the end of the run)"}
 
 
+def multi_agent_options(multi: dict) -> str:
+    """The ``colav train --multi-agent`` options that rebuild a run's ``multi`` config section
+    (:class:`colav.training.multi_vec.MultiTrainConfig`)."""
+    out = f" --multi-agent --multi-scenario {multi['scenario']} --ended {multi['ended']}"
+    if multi.get("n_ships") is not None:
+        out += f" --ships {multi['n_ships']}"
+    if multi.get("roles"):
+        out += " --roles " + ",".join(multi["roles"])
+    if multi.get("scenes") is not None:
+        out += f" --scenes {multi['scenes']}"
+    for key in ("suite", "case", "area"):
+        if multi.get(key) is not None:
+            out += f" --{key} {multi[key]}"
+    if multi.get("heading"):
+        out += f" --heading {multi['heading']:g}"
+    if multi.get("scenario_options"):
+        out += f" --multi-options '{json.dumps(multi['scenario_options'], sort_keys=True)}'"
+    return out
+
+
 def _out_of(command: str) -> str | None:
     """The ``--out`` directory of a recorded ``colav train`` command."""
     parts = command.split()
@@ -116,7 +136,8 @@ def ship(run_dir, name: str, model: str | None = None, results: str | None = Non
     previous = previous or tr.get("init_policy")
     stages, t0 = _previous_stages(previous)
     outs = [_out_of(s["meta"].get("command", "")) for s in stages]
-    out_dir = f"runs/{name}" if f"runs/{name}" not in outs else f"runs/{name}-stage{len(stages) + 1}"
+    out_dir = (f"runs/{name}" if f"runs/{name}" not in outs
+               else f"runs/{name}-stage{len(stages) + 1}")
     command = f"colav train --reward {tr['reward']} --out {out_dir} --seed {tr['seed']} "
     if tr["env_id"] != "colav/MovingObstacles-v0":
         command += f"--env {tr['env_id']} "
@@ -131,6 +152,8 @@ def ship(run_dir, name: str, model: str | None = None, results: str | None = Non
     command += f"--steps {learned} --hyperparams {Path(tr['hyperparams']).stem}"
     if tr.get("env_kwargs"):
         command += f" --env-kwargs '{json.dumps(tr['env_kwargs'], sort_keys=True)}'"
+    if full.get("multi"):
+        command += multi_agent_options(full["multi"])
     meta = {
         "name": name, "reward": tr["reward"], "env_id": tr["env_id"], "command": command,
         "model_file": model_path.name,
