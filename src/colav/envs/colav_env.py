@@ -31,6 +31,9 @@ Observation Space
     ======  ===========================  ============================  ===========
 
     Values are clipped into the box. Sector 0 is just port of astern; sectors run clockwise.
+    With ``EnvConfig.speed_reference`` one more feature follows at index 34,
+    ``speed_reference`` = U_ref / U_max in [0, 1] (docs/training-v2.md); the 34 above are
+    unchanged.
 
 Rewards
     From the selected reward design (``reward=`` name), see :mod:`colav.rewards`. The named
@@ -79,7 +82,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from colav.config import ConfigError, check_range, override, to_dict
+from colav.config import ConfigError, check_bool, check_range, override, to_dict
 from colav.dynamics.cybership2 import VesselConfig, VesselModel
 from colav.envs.scenarios import TrafficConfig, scenario_class
 from colav.guidance.path_following import NavFeatures
@@ -132,6 +135,14 @@ class EnvConfig:
     cte_scale: float | None = None
     """Cross-track-error scale of the observation [m]; None: the sensor range
     ``sensor.range`` (1500 m). Source: colav choice (= sensor range)."""
+    speed_reference: bool = False
+    """Speed reference U_ref [-] (docs/training-v2.md, docs/rewards.md): each episode has a
+    reference speed (the scenario's: a World's ``speed_reference`` [m/s] where it sets one, e.g.
+    the slow part of ``colav/Mixed-v0``, else ``u_max``, the full-thrust speed), the
+    observation gets the feature ``speed_reference`` = U_ref / u_max appended at the end (the
+    thesis observation stays its prefix) and the path term's speed factor u / U_max becomes
+    the tracking factor 1 - |u - U_ref| / U_ref. Source: colav choice (issue [2.7]); False
+    keeps the thesis observation and reward bit for bit."""
     max_episode_steps: int | None = None
     """Step limit: the env truncates the episode after this many steps [-]; None: the
     scenario's default (its ``max_episode_steps``: 2000 on the training sea). Source: colav
@@ -149,6 +160,7 @@ class EnvConfig:
                     unit="rad/s")
         check_range(own, "cte_scale", self.cte_scale, 0.0, 1e6, low_open=True, unit="m",
                     optional=True)
+        check_bool(own, "speed_reference", self.speed_reference)
         check_range(own, "max_episode_steps", self.max_episode_steps, 1, 10_000_000,
                     integer=True, optional=True)
         for name, cls in (("vessel", VesselConfig), ("sensor", SensorConfig),
@@ -257,11 +269,14 @@ class ColavEnv(gym.Env):
         for k in range(sc.n_sectors):
             names += [f"sector{k}_closeness", f"sector{k}_vx", f"sector{k}_vy"]
         names.append("lambda")
+        n_thesis = len(names)
+        if cfg.speed_reference:  # appended: the thesis observation stays the prefix
+            names.append("speed_reference")
         self.feature_names = tuple(names)
         low = np.full(len(names), -1.0, np.float32)
         high = np.ones(len(names), np.float32)
-        low[6:-1:3] = 0.0
-        low[-1] = 0.0
+        low[6:n_thesis - 1:3] = 0.0
+        low[n_thesis - 1:] = 0.0
         self.observation_space = gym.spaces.Box(low, high, dtype=np.float32)
         self.action_space = gym.spaces.Box(-1.0, 1.0, (2,), dtype=np.float32)
         self._low, self._high = low.astype(np.float64), high.astype(np.float64)

@@ -30,6 +30,9 @@ Shared path-following term (Eq. 3.4.3)
 .. math::
     r_{path} = \Big(\frac{u}{U_{max}}\cos\tilde\psi + \gamma_r\Big)
                \Big(\exp(-\gamma_\epsilon|\epsilon|) + \gamma_r\Big) - \gamma_r^2
+
+With ``EnvConfig.speed_reference`` (off by default) the speed factor u / U_max becomes
+:func:`speed_tracking_factor` ``1 - |u - U_ref| / U_ref`` (docs/rewards.md).
 """
 
 from __future__ import annotations
@@ -166,6 +169,10 @@ class BatchTransition(NamedTuple):
     """Own hull length ``(N,)`` [m]."""
     member_transition: Callable[[int], Transition]
     """``i -> Transition`` of member ``i`` (built on demand; used by per-member terms only)."""
+    speed_reference: np.ndarray | None = None
+    """Reference speeds U_ref ``(N,)`` [m/s] (``EnvConfig.speed_reference``), or None (off:
+    the thesis path term). With it the path term's speed factor is
+    :func:`speed_tracking_factor` instead of u / U_max."""
 
 
 class _ScanRows(NamedTuple):
@@ -236,6 +243,24 @@ def _path_reward(u, heading_error, cross_track_error, u_max, g, neg_gamma_e, g2)
         (np.exp(neg_gamma_e * np.abs(cross_track_error)) + g) - g2
 
 
+def speed_tracking_factor(u, u_ref):
+    r"""Speed factor of the path term with a speed reference (``EnvConfig.speed_reference``,
+    docs/rewards.md): :math:`f(u) = 1 - |u - U_{ref}| / U_{ref}`, a tent with its peak 1 at
+    :math:`u = U_{ref}`, 0 at rest and at :math:`2 U_{ref}`. It replaces :math:`u / U_{max}`
+    of Eq. 3.4.3, which it equals for :math:`0 \le u \le U_{ref} = U_{max}`: the thesis
+    term is the case U_ref = full thrust. ``u``, ``u_ref`` [m/s] (``u_ref`` > 0)."""
+    return 1.0 - np.abs(u - u_ref) / u_ref
+
+
+def path_reward_tracking(u, u_ref, heading_error, cross_track_error, cfg: RewardConfig):
+    r"""Eq. 3.4.3 with the speed factor :func:`speed_tracking_factor`:
+    :math:`(f(u)\cos\tilde\psi + \gamma_r)(\exp(-\gamma_\epsilon|\epsilon|) + \gamma_r)
+    - \gamma_r^2`."""
+    g = cfg.gamma_r
+    return (speed_tracking_factor(u, u_ref) * np.cos(heading_error) + g) * \
+        (np.exp(-cfg.gamma_e * np.abs(cross_track_error)) + g) - g * g
+
+
 def _const(v: float) -> np.ndarray:
     """A read-only 0-d float64 array: the same value as ``v`` in array arithmetic, without the
     per-call conversion of a python float (a measurable share of the cost on short arrays)."""
@@ -293,7 +318,8 @@ class RewardDesign:
         Compiled loops when :attr:`compiled` is True, or it is None and
         :data:`colav.rewards._kernels.ENABLED` (opt-in, ``COLAV_NUMBA_REWARDS=1``), else
         :meth:`terms_batch_numpy` (the default; the same bits)."""
-        if _kernels.ENABLED if self.compiled is None else self.compiled:
+        if (_kernels.ENABLED if self.compiled is None else self.compiled) \
+                and bt.speed_reference is None:  # the speed reference: numpy path only
             return self._terms_batch_compiled(bt)
         return self.terms_batch_numpy(bt)
 
@@ -321,8 +347,12 @@ class RewardDesign:
         cfg = self.config
         coll = np.asarray(bt.collision, bool)
         n = len(coll)
-        r_path = _path_reward(bt.state[:, COL_U], np.ascontiguousarray(bt.heading_error),
-                              bt.cross_track_error, *self._path_constants)
+        if bt.speed_reference is None:
+            r_path = _path_reward(bt.state[:, COL_U], np.ascontiguousarray(bt.heading_error),
+                                  bt.cross_track_error, *self._path_constants)
+        else:
+            r_path = path_reward_tracking(bt.state[:, COL_U], bt.speed_reference,
+                                          bt.heading_error, bt.cross_track_error, cfg)
         r_stat, r_dyn, lam = self.colav_terms_batch(bt)
         r_col = np.zeros(n)
         if self.colreg is not None:

@@ -143,6 +143,11 @@ class BatchSim:
         self._clear_r = np.full(n, -np.inf)
         self.last: Evaluation | None = None
         self._obs_scales = None  # (U_max, r scale, cte scale, range, velocity scale)
+        self.speed_ref = None if config is None or not getattr(config, "speed_reference", False) \
+            else np.full(n, float(config.u_max))
+        """Each member's reference speed U_ref [m/s] (``EnvConfig.speed_reference``; None when
+        off): its World's ``speed_reference`` where the scenario set one, else ``u_max``."""
+        self._n_thesis = self.n_features - (self.speed_ref is not None)
         self._packed: list = [[None] * 5 for _ in range(n)]
         self._tracks = _Tracks(n)
 
@@ -164,6 +169,9 @@ class BatchSim:
     def load_world(self, i: int, w) -> None:
         """Make ``w`` (a :class:`~colav.world.world.World` at its start) member ``i``'s world."""
         self.worlds[i] = w
+        if self.speed_ref is not None:
+            u_ref = getattr(w, "speed_reference", None)
+            self.speed_ref[i] = self.config.u_max if u_ref is None else float(u_ref)
         self.time[i] = w.time
         self.steps[i] = 0
         self.fresh[i] = True
@@ -401,18 +409,24 @@ class BatchSim:
         bt = BatchTransition(prev[:, m].T, act, st, nav.heading_error, nav.cross_track_error,
                              sensing.scan, sensing.sector_distance, sensing.sector_velocity,
                              ship_pos, ship_vel, ship_off, collision, self.ray_angles, sc.range,
-                             self.hull_length[m], member_transition)
+                             self.hull_length[m], member_transition,
+                             None if self.speed_ref is None else self.speed_ref[m])
         terms = self.reward_fn.terms_batch(bt)
         reached = nav.goal_distance <= cfg.goal_radius
+        k = self._n_thesis  # the thesis features; the speed reference (if on) follows them
         if kernels.ENABLED and len(m) > 1:
             # one compiled pass, the same bits as the numpy lines below (not for one member:
             # the single env's start compiles nothing more)
             if self._obs_scales is None:
                 self._obs_scales = np.array([cfg.u_max, cfg.yaw_rate_scale, cfg.cte_scale,
                                              sc.range, sc.velocity_scale], float)
-            ev = Evaluation(m, nav, sensing, terms, collision, reached, kernels.observation(
-                X, nav, sensing.sector_distance, sensing.sector_velocity, terms.lam,
-                self._obs_scales, self._low, self._high))
+            obs = kernels.observation(X, nav, sensing.sector_distance, sensing.sector_velocity,
+                                      terms.lam, self._obs_scales, self._low[:k],
+                                      self._high[:k])
+            if self.speed_ref is not None:
+                ref = np.clip(self.speed_ref[m] / cfg.u_max, self._low[k], self._high[k])
+                obs = np.concatenate([obs, ref.astype(np.float32)[:, None]], axis=1)
+            ev = Evaluation(m, nav, sensing, terms, collision, reached, obs)
             self.last = ev
             return ev
         obs = np.empty((len(m), self.n_features))
@@ -422,8 +436,10 @@ class BatchSim:
         obs[:, 3] = nav.cross_track_error / cfg.cte_scale
         obs[:, 4] = nav.heading_error / math.pi
         obs[:, 5] = nav.lookahead_heading_error / math.pi
-        obs[:, 6:-1] = sector_features_batch(sensing, sc, clip=False)
-        obs[:, -1] = terms.lam
+        obs[:, 6:k - 1] = sector_features_batch(sensing, sc, clip=False)
+        obs[:, k - 1] = terms.lam
+        if self.speed_ref is not None:
+            obs[:, k] = self.speed_ref[m] / cfg.u_max
         np.clip(obs, self._low, self._high, out=obs)
         ev = Evaluation(m, nav, sensing, terms, collision, reached, obs.astype(np.float32))
         self.last = ev
