@@ -53,6 +53,11 @@ reference, appendix 3.3 of colav's research notes):
   without a collision (Hagen et al. 2022's near-miss ladder);
 * path-length ratio: distance sailed / length of the reference path; time ratio: episode
   time / (path length / start speed). Aggregated over the successful episodes only;
+* path following: ``mean_abs_cte`` and ``max_abs_cte``, the mean and the largest |cross-track
+  error| [m] over every sample of the episode, t = 0 included (no start transient is left
+  out: :func:`colav.evaluation.records.episode_statistics`); aggregated as ``cte_mean`` (the
+  mean of the episodes' means) and ``cte_max`` (the largest of their maxima), over all
+  episodes;
 * compliance: every verdict of the episode compliant (score >= tau and no hard violation);
   mean score: the mean COLREG score over the applicable verdicts (episodes with none are left
   out of the mean);
@@ -107,8 +112,8 @@ BASE_COLUMNS = (
     "expected_manoeuvre", "success", "collision", "grounding", "ship_collision", "near_miss",
     "timeout", "steps", "time", "progress", "min_separation", "min_separation_L",
     "min_centre_distance", "min_obstacle_distance", "path_length", "sailed_distance",
-    "path_ratio", "time_ratio", "judged", "compliance", "mean_score", "hard_violation",
-    *(f"v_{f}" for f in FLAGS), "situations", "case_params")
+    "path_ratio", "time_ratio", "mean_abs_cte", "max_abs_cte", "judged", "compliance",
+    "mean_score", "hard_violation", *(f"v_{f}" for f in FLAGS), "situations", "case_params")
 """The fixed columns of ``episodes.csv``, in order; the scenario's ``param_*`` columns follow,
 sorted."""
 
@@ -237,6 +242,7 @@ def episode_row(rec, *, policy: str, suite: str, case, heading: float, episode: 
         "path_length": path_len, "sailed_distance": sailed,
         "path_ratio": sailed / path_len if path_len > 0 else math.nan,
         "time_ratio": duration / nominal_time if nominal_time > 0 else math.nan,
+        "mean_abs_cte": float(st["mean_abs_cte"]), "max_abs_cte": float(st["max_abs_cte"]),
         "judged": len(applicable),
         "compliance": all(bool(v.compliant) and not v.hard_violation for v in verdicts),
         "mean_score": float(np.mean(scores)) if scores else math.nan,
@@ -461,7 +467,9 @@ def aggregate(rows: list[dict], headings=None) -> dict:
     """The aggregate of some ``episodes.csv`` rows (text or typed): every rate of
     :data:`RATES` and ``v_<flag>`` with its ``_ci`` Wilson pair, ``mean_score``, the
     separations (mean and smallest per-episode minimum, m and own lengths), the path-length and
-    time ratios of the successful episodes and, with several ``headings``, ``heading_spread``:
+    time ratios of the successful episodes, the path-following ``cte_mean`` (mean of the
+    episodes' mean |CTE|) and ``cte_max`` (largest episode max |CTE|) and, with several
+    ``headings``, ``heading_spread``:
     max - min over the headings of each rate."""
     n = len(rows)
     out: dict = {"episodes": n}
@@ -479,6 +487,9 @@ def aggregate(rows: list[dict], headings=None) -> dict:
     ok = [r for r in rows if int(float(r["success"]))]
     out["path_ratio"] = _round(_mean(_num(r["path_ratio"]) for r in ok))
     out["time_ratio"] = _round(_mean(_num(r["time_ratio"]) for r in ok))
+    out["cte_mean"] = _round(_mean(_num(r.get("mean_abs_cte", "")) for r in rows))
+    cmax = [v for v in (_num(r.get("max_abs_cte", "")) for r in rows) if math.isfinite(v)]
+    out["cte_max"] = _round(max(cmax)) if cmax else None
     hs = sorted({cell(_num(r["heading"])) for r in rows}, key=float)
     out["headings"] = [float(h) for h in hs]
     spread = {}
@@ -582,6 +593,12 @@ def leaderboard_markdown(summary: list[dict], cases: list[dict], config: dict,
                       _f(r["min_separation_L_mean"], ".1f"), _f(r["min_separation_min"], ".1f"),
                       _f(r["min_separation_L_min"], ".1f"), _f(r["path_ratio"], ".3f"),
                       _f(r["time_ratio"], ".3f")] for r in summary])
+    lines += ["", "## Path following", "",
+              "Absolute cross-track error over every sample of every episode (t = 0 included): "
+              "the mean of the episodes' means and the largest episode maximum.", ""]
+    lines += _table(["policy", "suite", "mean abs. CTE [m]", "max abs. CTE [m]"],
+                    [[r["policy"], r["suite"], _f(r.get("cte_mean"), ".1f"),
+                      _f(r.get("cte_max"), ".1f")] for r in summary])
     if len(config["headings"]) > 1:
         lines += ["", "## Heading spread", "",
                   "The whole scene rotated to each heading; the outcome should not depend on "

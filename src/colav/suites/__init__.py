@@ -11,6 +11,7 @@ package (``colav/suites/data``) by one loader, never by Python code per case:
 ``random``         seeded single- and multi-target encounters covering the COLREG classes
 ``ais``            the shipped real AIS encounters (DMA Göteborg, MarineCadastre Boston)
 ``coastal``        Trondheim, Ørland-Agdenes and Froan (real coast, synthetic traffic)
+``empty``          straight and curved 5 km paths, no traffic, no land (path following)
 =================  ========================================================================
 
 :func:`load_suite` returns a suite's cases; :func:`make_case_env` builds the env of one case
@@ -69,6 +70,8 @@ SUITES: dict[str, SuiteInfo] = {s.name: s for s in (
               "the shipped real AIS encounters (DMA Göteborg, MarineCadastre Boston)"),
     SuiteInfo("coastal", "colav.suites.builtin:coastal_cases",
               "Trondheim, Ørland-Agdenes, Froan: real coast, synthetic traffic"),
+    SuiteInfo("empty", "colav.suites.empty:empty_cases",
+              "straight and curved 5 km paths on an empty sea: path following"),
 )}
 """Every suite by name."""
 
