@@ -86,6 +86,9 @@ REGISTRY: tuple[EnvEntry, ...] = (
              "training sea: random path, static and moving obstacles (thesis §3.1)"),
     EnvEntry("colav/Curriculum-v0", "curriculum", "colav.scenarios.curriculum:CurriculumScenario",
              "training", "training mixture: the training sea plus randomised encounters"),
+    EnvEntry("colav/Mixed-v0", "mixed", "colav.scenarios.mixed:MixedScenario", "training",
+             "v2 training mix: sea, random and reactive encounters, land, empty sea, slow "
+             "starts"),
     _encounter("colav/HeadOn-v0", "head_on", "head-on: TS dead ahead on a reciprocal course"),
     _encounter("colav/CrossingStarboard-v0", "crossing_starboard",
                "crossing from starboard: the own ship gives way"),
