@@ -47,6 +47,7 @@ def test_summarise_by_hand():
     (s,) = bm.summarise(ships, pairs)
     assert (s["episodes"], s["ships"], s["pairs"]) == (2, 4, 2)
     assert s["episode_collision"] == 0.5 and s["ship_collision"] == 0.5
+    assert (s["episode_collisions"], s["ship_collisions"], s["pair_collisions"]) == (1, 2, 1)
     assert s["ship_compliance"] == 0.25 and s["episode_compliance"] == 0.0
     assert s["mean_score"] == pytest.approx((1.0 + 0.5 + 0.0) / 3)  # NaN left out
     assert s["pair_collision"] == 0.5 and s["pair_both_compliant"] == 0.0
@@ -64,7 +65,7 @@ def test_summarise_by_hand():
     assert by["head_on"]["sides_1"] == 1 and by["mismatch"]["collisions"] == 1
     md = bm.markdown([s], bm.pair_summary(pairs), bm.summarise(ships, pairs,
                                                              ("policy", "suite", "case")))
-    assert "| p | imazu | 2 | 4 | 50 % | 50 % | 50 % | 25 % | 0 % | 0.50 | 0 % | 50 % | 0 / 150 |" \
+    assert "| p | imazu | 2 | 4 | 1 (50 %) | 2 (50 %) | 50 % | 25 % | 0 % | 0.50 | 0 % | 50 % |" \
         in md
     assert "| a | 2 | 50 % / 25 % / 0 % |" in md
 

@@ -216,6 +216,9 @@ def summarise(ship_rows, pair_rows, keys=("policy", "suite")) -> list[dict]:
         sep = [p["min_separation"] for p in pairs]
         out.append({
             **dict(zip(keys, key)), "episodes": len(eps), "ships": ns,
+            "episode_collisions": sum(any(r["collision"] for r in e) for e in eps.values()),
+            "ship_collisions": sum(int(r["collision"]) for r in ships),
+            "pair_collisions": sum(int(p["collision"]) for p in pairs),
             "episode_collision": _frac(any(r["collision"] for r in e) for e in eps.values()),
             "ship_collision": _frac(r["collision"] for r in ships),
             "ship_goal": _frac(r["reached_goal"] for r in ships),
@@ -281,8 +284,9 @@ def markdown(summary, pairs_by_type, per_case=None, situations=None) -> str:
     for r in summary:
         lines.append(
             f"| {r['policy']} | {r['suite']} | {r['episodes']} | {r['ships']} | "
-            f"{_pct(r['episode_collision'])} | {_pct(r['ship_collision'])} | "
-            f"{_pct(r['ship_goal'])} | {_pct(r['ship_compliance'])} | "
+            f"{r['episode_collisions']} ({_pct(r['episode_collision'])}) | "
+            f"{r['ship_collisions']} ({_pct(r['ship_collision'])}) | {_pct(r['ship_goal'])} | "
+            f"{_pct(r['ship_compliance'])} | "
             f"{_pct(r['episode_compliance'])} | "
             f"{r['mean_score']:.2f} | {_pct(r['pair_both_compliant'])} | "
             f"{_pct(r['pair_roles_agree'])} | {r['min_separation']:.0f} / "
