@@ -37,10 +37,11 @@ speed in ``random`` and ``reactive``, None (the env's ``u_max``, full thrust) el
 
 Seeds of the ``random`` and ``reactive`` parts: case ``index`` of generator seed ``seed``
 (:func:`colav.suites.random_encounters.random_case`) with ``seed ~ U{random_seeds}``
-(default 1,000,000 .. 1,999,999,999) and ``index ~ U{0 .. random_index_count - 1}``: never seed
-0, whose cases 0-499 are the ``random`` suite, nor the seeds below 1,000,000 kept for
-validation and acceptance (:data:`RESERVED_SEEDS`; ``colav.evaluation.acceptance_v2`` where
-it exists is checked against them by the tests).
+(default 10,000,000 .. 1,999,999,999) and ``index ~ U{0 .. random_index_count - 1}``: never
+seed 0, whose cases 0-499 are the ``random`` suite, nor seed 5,000,000, whose cases are the
+acceptance and validation sets of ``colav.evaluation.acceptance_v2`` (``RANDOM_SUITE_SEED``),
+nor any other seed below 10,000,000 (:data:`RESERVED_SEEDS`; the tests check
+acceptance_v2's seeds against it).
 
 Every draw comes from the RNG that ``build`` gets (the env's ``reset(seed)``): the same seed
 gives the same episode. ``last_params`` records the part and its draws.
@@ -69,9 +70,11 @@ PARTS = ("sea", "random", "reactive", "islands", "channel", "coastal", "empty", 
 COASTAL_AREAS = ("trondheim", "orland_agdenes", "froan")
 """The real-coastline scenarios of the ``coastal`` part (colav.scenarios.coastal)."""
 
-RESERVED_SEEDS = (0, 1_000_000)
+RESERVED_SEEDS = (0, 10_000_000)
 """Generator seeds ``[low, high)`` of the ``random`` generator that training never draws: seed 0
-is the ``random`` suite (cases 0-499), and the rest is left to validation and acceptance."""
+is the ``random`` suite (cases 0-499), 5,000,000 the acceptance and validation cases of
+``colav.evaluation.acceptance_v2`` (``RANDOM_SUITE_SEED``), and the rest is left free for
+later held-out sets."""
 
 
 @dataclass(frozen=True)
@@ -103,7 +106,7 @@ class MixConfig:
     """Weight of the slow start with its speed reference [-]. Source: colav choice (issue
     [2.7]: speed is never used)."""
 
-    random_seeds: tuple[int, int] = (1_000_000, 2_000_000_000)
+    random_seeds: tuple[int, int] = (10_000_000, 2_000_000_000)
     """Generator seeds drawn ``U{low .. high - 1}`` for the random and reactive parts [-];
     must not meet :data:`RESERVED_SEEDS`. Source: colav choice."""
     random_index_count: int = 5000
@@ -142,7 +145,8 @@ class MixConfig:
     """Width of each bank strip [m]. Source: colav choice."""
 
     empty_path_length: float = 5000.0
-    """Length of the empty-sea paths [m]. Source: issue [2.7]'s acceptance (5 km paths)."""
+    """Chord length (start to goal) of the empty-sea paths [m]; a curved path is longer along
+    its arc. Source: issue [2.7]'s acceptance (5 km paths)."""
     empty_curved_share: float = 0.5
     """Share of curved (random smooth) paths in the empty part; the rest are straight [-].
     Source: issue [2.7] ("straight and curved paths")."""
@@ -349,3 +353,85 @@ class MixedScenario:
         world.own = VesselState(o.x, o.y, world.path.angle(0.0), u0, 0.0, 0.0)
         world.speed_reference = u0
         return world, {"start_speed": u0, **sea.last_params}
+
+
+# -- measurement (docs/training-v2.md) ---------------------------------------------------------
+def part_options(part: str, **options) -> dict:
+    """``scenario_options`` of ``colav/Mixed-v0`` that draw only ``part`` (its weight 1, the
+    others 0), plus ``options``."""
+    if part not in PARTS:
+        raise ConfigError(f"unknown part {part!r}; valid: {', '.join(PARTS)}")
+    return {**{f"w_{p}": float(p == part) for p in PARTS}, **options}
+
+
+def _policy_env(policy: str) -> dict:
+    """The reward design (and its options) a policy's observation expects: a shipped agent's
+    own (its ``agent.json`` training config; the COLREG term, which the observation does not
+    see, left out), else the qualitative design."""
+    import json
+
+    from colav.agents import AGENT_DIR
+
+    meta = AGENT_DIR / policy / "agent.json"
+    if not meta.is_file():
+        return {"reward": "qualitative"}
+    d = json.loads(meta.read_text(encoding="utf-8"))
+    opts = dict(d["config"]["train"].get("env_kwargs", {}).get("reward_options", {}))
+    opts.pop("colreg", None)
+    return {"reward": d["reward"], "reward_options": opts}
+
+
+def measure_parts(policies, episodes: int = 50, parts=PARTS, seed: int = 0) -> list[dict]:
+    """Success, collision, grounding and mean |CTE| of each policy on ``episodes`` episodes
+    (reset seeds ``seed .. seed + episodes - 1``) of each part alone (no training; the
+    thesis observation, speed reference off). One row per (part, policy)."""
+    from colav.evaluation.batch_rollout import record_episodes
+    from colav.evaluation.records import episode_statistics
+
+    rows = []
+    for part in parts:
+        for pol in policies:
+            kw = {"scenario": "mixed", "scenario_options": part_options(part), **_policy_env(pol)}
+            recs = record_episodes(kw, pol, range(seed, seed + episodes))
+            st = [episode_statistics(r) for r in recs]
+            n = len(st)
+            rows.append({"part": part, "policy": pol, "episodes": n,
+                         "success": sum(s["success"] for s in st) / n,
+                         "collision": sum(s["ship_collision"] for s in st) / n,
+                         "grounding": sum(bool(s["grounding"]) for s in st) / n,
+                         "timeout": sum(s["truncated"] for s in st) / n,
+                         "mean_cte": float(np.mean([s["mean_abs_cte"] for s in st])),
+                         "progress": float(np.mean([s["progress"] for s in st]))})
+    return rows
+
+
+def _main(argv=None) -> None:
+    import argparse
+    import json
+
+    ap = argparse.ArgumentParser(prog="python -m colav.scenarios.mixed",
+                                 description="the policies on each part of colav/Mixed-v0")
+    ap.add_argument("--policies", default="qualitative,risk,hold_course,sbmpc")
+    ap.add_argument("--parts", default=",".join(PARTS))
+    ap.add_argument("--episodes", type=int, default=50)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--json", help="also write the rows to this file")
+    a = ap.parse_args(argv)
+    rows = []
+    print("| part | policy | episodes | success | collision | grounding | timeout | mean CTE [m] "
+          "| progress |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for part in a.parts.split(","):
+        for pol in a.policies.split(","):
+            (r,) = measure_parts([pol], a.episodes, [part], a.seed)
+            rows.append(r)
+            print(f"| {r['part']} | {r['policy']} | {r['episodes']} | {r['success']:.0%} | "
+                  f"{r['collision']:.0%} | {r['grounding']:.0%} | {r['timeout']:.0%} | "
+                  f"{r['mean_cte']:.0f} | {r['progress']:.2f} |", flush=True)
+    if a.json:
+        with open(a.json, "w", encoding="utf-8") as f:
+            json.dump(rows, f, indent=1)
+
+
+if __name__ == "__main__":
+    _main()
