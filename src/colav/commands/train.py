@@ -102,6 +102,28 @@ def _train_multi(cfg, args):
     return train_multi(cfg, _multi_config(args), args.out)
 
 
+def add_scene_arguments(m) -> None:
+    """The multi-ship scene options (``colav.multi``) of ``colav train --multi-agent`` and
+    ``--engine rllib`` (also ``python -m colav.training.rllib``): one definition for both."""
+    m.add_argument("--multi-scenario", default="sea", choices=["sea", "case", "coastal"],
+                   help="colav.multi scenario")
+    m.add_argument("--ships", type=_positive_int, default=None,
+                   help="ships (seats) per scene (sea: default 4; coastal: own ship and its "
+                        "nearest; case: the case's count)")
+    m.add_argument("--roles", default=None,
+                   help="comma-separated role per seat: learner, ais, or a policy name "
+                        "(qualitative, hold_course, sbmpc, ...); at least one learner; "
+                        "default all learners")
+    m.add_argument("--suite", default=None, help="case scenario: suite name")
+    m.add_argument("--case", default=None, help="case scenario: case id")
+    m.add_argument("--heading", type=float, default=0.0, help="case scenario: rotation [deg]")
+    m.add_argument("--area", default=None,
+                   help="coastal scenario: trondheim, orland_agdenes or froan")
+    m.add_argument("--multi-options", default=None,
+                   help='JSON scenario options, e.g. \'{"start_distance": [3000, 4000]}\' '
+                        "(SeaConfig fields for sea)")
+
+
 def add_parser(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
         "train", help="train a PPO agent (SB3) in a colav env; needs the train extra",
@@ -166,15 +188,7 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
         "--hyperparams thesis-batched --out runs/m1")
     m.add_argument("--multi-agent", action="store_true",
                    help="parameter-shared multi-ship training (see the group text)")
-    m.add_argument("--multi-scenario", default="sea", choices=["sea", "case", "coastal"],
-                   help="colav.multi scenario")
-    m.add_argument("--ships", type=_positive_int, default=None,
-                   help="ships (seats) per scene (sea: default 4; coastal: own ship and its "
-                        "nearest; case: the case's count)")
-    m.add_argument("--roles", default=None,
-                   help="comma-separated role per seat: learner, ais, or a policy name "
-                        "(qualitative, hold_course, sbmpc, ...); at least one learner; "
-                        "default all learners")
+    add_scene_arguments(m)
     m.add_argument("--scenes", type=_positive_int, default=None,
                    help="scenes stepped side by side (default: the set's n_envs / learner "
                         "seats)")
@@ -183,14 +197,6 @@ def add_parser(sub: argparse._SubParsersAction) -> None:
                         "slot's ghost steps are left out of the PPO loss (exact per-seat "
                         "episodes); scene = the first seat to end truncates the others and "
                         "resets the scene")
-    m.add_argument("--suite", default=None, help="case scenario: suite name")
-    m.add_argument("--case", default=None, help="case scenario: case id")
-    m.add_argument("--heading", type=float, default=0.0, help="case scenario: rotation [deg]")
-    m.add_argument("--area", default=None,
-                   help="coastal scenario: trondheim, orland_agdenes or froan")
-    m.add_argument("--multi-options", default=None,
-                   help='JSON scenario options, e.g. \'{"start_distance": [3000, 4000]}\' '
-                        "(SeaConfig fields for sea)")
     p.add_argument("--engine", default="sb3", choices=["sb3", "rllib"],
                    help="sb3 = Stable-Baselines3 PPO in this process (single-agent, or "
                         "--multi-agent); rllib = Ray RLlib PPO on the multi-ship env "

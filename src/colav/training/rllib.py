@@ -495,18 +495,9 @@ def add_arguments(p: argparse.ArgumentParser, common: bool = False) -> None:
                    help="go on from RUN_DIR's latest checkpoint (same configuration)")
     p.add_argument("--reward", default="qualitative", choices=["qualitative", "risk"],
                    help="reward design of every seat")
-    m = p.add_argument_group("the multi-ship scene (colav.multi)")
-    m.add_argument("--multi-scenario", default="sea", choices=["sea", "case", "coastal"],
-                   help="colav.multi scenario (default sea)")
-    m.add_argument("--ships", type=int, default=None, help="ships (seats) per scene")
-    m.add_argument("--roles", default=None,
-                   help="comma-separated role per seat: learner, ais or a policy name")
-    m.add_argument("--suite", default=None, help="case scenario: suite name")
-    m.add_argument("--case", default=None, help="case scenario: case id")
-    m.add_argument("--heading", type=float, default=0.0, help="case scenario: rotation [deg]")
-    m.add_argument("--area", default=None, help="coastal scenario: area name")
-    m.add_argument("--multi-options", default=None, metavar="JSON",
-                   help="scenario options as JSON (SeaConfig fields for sea)")
+    from colav.commands.train import add_scene_arguments
+
+    add_scene_arguments(p.add_argument_group("the multi-ship scene (colav.multi)"))
 
 
 DEFAULT_STEPS = 200_000
