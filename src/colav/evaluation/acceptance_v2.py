@@ -330,9 +330,31 @@ def run_task(task: Task, out: Path) -> list[dict]:
             for r in rows]
 
 
+def _timed(task: Task, out) -> tuple:
+    t0 = time.perf_counter()
+    rows = run_task(task, Path(out))
+    return task.id, rows, time.perf_counter() - t0
+
+
 def _run_task_args(args) -> tuple:
-    task, out = args
-    return task.id, run_task(task, Path(out))
+    return _timed(*args)
+
+
+def task_seconds(tasks: list[Task], walls: dict) -> dict:
+    """Process seconds per (policy, part) and per episode (from the tasks' wall times), to
+    extrapolate the cost of a larger set."""
+    out: dict = {}
+    for t in tasks:
+        w = walls.get(t.id)
+        if w is None or not math.isfinite(w):
+            continue
+        key = f"{'spread' if t.spread else t.policy}/{t.part}"
+        d = out.setdefault(key, {"seconds": 0.0, "episodes": 0})
+        d["seconds"] += w
+        d["episodes"] += t.episodes * (len(t.cases) if t.part == "imazu_dnv" else 1)
+    for d in out.values():
+        d["per_episode"] = d["seconds"] / d["episodes"] if d["episodes"] else None
+    return out
 
 
 # -- aggregation -------------------------------------------------------------------------------
@@ -530,11 +552,14 @@ def run_acceptance_v2(policy: str, out="colav-accept", validation: bool = False,
                               f"in {', '.join(diff)}); use another --out or drop --resume")
     cfg_path.write_text(json.dumps(config, indent=1) + "\n", encoding="utf-8")
     rows: dict = {}
+    walls_old: dict = {}
     for t in tasks:
         f = out / "tasks" / f"{t.id}.json"
         if resume and f.exists():
             try:
-                rows[t.id] = json.loads(f.read_text(encoding="utf-8"))["rows"]
+                d = json.loads(f.read_text(encoding="utf-8"))
+                rows[t.id] = d["rows"]
+                walls_old[t.id] = float(d.get("wall_time", math.nan))
             except (ValueError, KeyError):
                 pass
         elif f.exists():
@@ -548,11 +573,14 @@ def run_acceptance_v2(policy: str, out="colav-accept", validation: bool = False,
     total = sum(weight(t) for t in tasks)
     bar = _Progress(total, total - sum(weight(t) for t in todo), progress)
 
-    def finish(tid, rs):
+    walls: dict = {}
+
+    def finish(tid, rs, wall):
         rows[tid] = rs
+        walls[tid] = wall
         tmp = out / "tasks" / f"{tid}.json.tmp"
-        tmp.write_text(json.dumps({"task": by_id[tid].as_dict(), "rows": rs}) + "\n",
-                       encoding="utf-8")
+        tmp.write_text(json.dumps({"task": by_id[tid].as_dict(), "rows": rs,
+                                   "wall_time": wall}) + "\n", encoding="utf-8")
         os.replace(tmp, out / "tasks" / f"{tid}.json")
         bar.update(weight(by_id[tid]), tid)
 
@@ -564,17 +592,18 @@ def run_acceptance_v2(policy: str, out="colav-accept", validation: bool = False,
 
             with mp.get_context("spawn").Pool(min(int(jobs), len(todo)),
                                               initializer=_worker_init) as pool:
-                for tid, rs in pool.imap_unordered(_run_task_args,
-                                                   [(t, str(out)) for t in todo]):
-                    finish(tid, rs)
+                for tid, rs, wall in pool.imap_unordered(_run_task_args,
+                                                         [(t, str(out)) for t in todo]):
+                    finish(tid, rs, wall)
         else:
             for t in todo:
-                finish(t.id, run_task(t, out))
+                finish(*_timed(t, out))
     finally:
         bar.close()
     res = summarise(tasks, rows, policy, compare, which, config)
     res["wall_time"] = time.perf_counter() - t0
     res["tasks_run"] = len(todo)
+    res["task_seconds"] = task_seconds(tasks, {**walls_old, **walls})
     (out / "results.json").write_text(json.dumps(res, indent=1, default=float) + "\n",
                                       encoding="utf-8")
     (out / "results.md").write_text(to_markdown(res), encoding="utf-8")
