@@ -41,17 +41,8 @@ def _all_parts() -> tuple:
     return PARTS
 
 
-def _positive(text: str) -> int:
-    try:
-        v = int(text)
-    except ValueError:
-        v = 0
-    if v < 1:
-        raise argparse.ArgumentTypeError(f"expected a whole number >= 1, got {text!r}")
-    return v
-
-
 def add_parser(sub: argparse._SubParsersAction) -> None:
+    from colav.commands.benchmark import _positive
     from colav.evaluation.acceptance_v2 import (
         ACCEPTANCE_SEED,
         COMPARE,
