@@ -111,3 +111,18 @@ def test_rotate_world_refuses_the_encounters_reactive_ships():
     env.reset(seed=0)
     with pytest.raises(ConfigError, match="ReactiveTargetShips"):
         rotate_world(env.world, 30.0)
+
+
+def test_rotated_ferry_turns_round_to_the_same_side():
+    """Trondheim seed 3 with SB-MPC targets: a ferry turns round at its quay (its next leg the
+    reverse one). It turns to starboard at every heading (traffic.REVERSAL), so the rotated
+    scene stays within metres of the unrotated one (without that rule the ferry turned the
+    other way at 120 deg and was 463 m off after 150 s; the metres left are SB-MPC choices
+    that branch on rounding, docs/baselines.md §5.6)."""
+    case = find_case("coastal", "trondheim")
+    pol, _ = resolve("hold_course")
+    recs = {h: record_episode(ColavEnv(**case_env_kwargs(case, heading=h,
+                                                         ts_behaviour="sbmpc")),
+                              pol, seed=3, max_steps=150) for h in (0.0, 120.0)}
+    off = np.abs(_rotated_back(recs[0.0], 120.0) - recs[120.0].ship_pos).max()
+    assert off < 20.0, off

@@ -595,6 +595,14 @@ _LEG, _NLEGS, _PK = range(3)
 """Columns of its int table: current leg, number of legs, index among the target ships."""
 
 
+REVERSAL = math.radians(170.0)
+"""A planned ship whose commanded course lies more than this to port of its course turns to
+starboard instead (colav choice): a turn back by about 180 deg (a ferry at its quay, where the
+next leg is the reverse one) would otherwise go to the side that the rounding of wrap(+-pi)
+picks, so that a rotated scene could turn the other way. Starboard: rule 2 good seamanship for
+a vessel turning round, as the own ship's rules planner only ever alters to starboard."""
+
+
 def _los_one(j, F, In, legtab):
     """LOS course and leg speed of planned ship ``j`` at its position, switching to the next
     leg once past the end of the current one (the last is endless)."""
@@ -626,6 +634,8 @@ def _advance_py(n_sub, h, f_chi, f_u, max_rate, F, In, legtab, pos, head, vel, b
             c0, u0 = F[j, _CHI], F[j, _U]
             lim = min(max_rate, u0 / F[j, _RAD]) * h
             err = (chi_c - c0 + math.pi) % TWO_PI - math.pi
+            if err < -REVERSAL:  # turning (nearly) round: to starboard, whatever the rounding
+                err += TWO_PI
             dchi = min(max(err * f_chi, -lim), lim)
             a = F[j, _ACC] * h
             du = min(max((max(u_c, 0.0) - u0) * f_u, -a), a)
