@@ -158,8 +158,9 @@ def test_step_limit_is_the_envs_own(env_id):
     assert env.spec.max_episode_steps is None   # no second limit (TimeLimit) on top
     steps = max_episode_steps(env_id)
     assert env.unwrapped.config.max_episode_steps == steps
-    assert steps == {"moving_obstacles": 2000, "curriculum": 2000, "trondheim": 3000,
-                     "orland_agdenes": 4000, "froan": 2500}.get(SCENARIO_OF[env_id], 1500)
+    assert steps == {"moving_obstacles": 2000, "curriculum": 2000, "mixed": 4000,
+                     "trondheim": 3000, "orland_agdenes": 4000,
+                     "froan": 2500}.get(SCENARIO_OF[env_id], 1500)
 
 
 def test_step_limit_override_truncates_and_may_exceed_the_default():
