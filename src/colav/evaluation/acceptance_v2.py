@@ -603,11 +603,24 @@ def run_acceptance_v2(policy: str, out="colav-accept", validation: bool = False,
     res = summarise(tasks, rows, policy, compare, which, config)
     res["wall_time"] = time.perf_counter() - t0
     res["tasks_run"] = len(todo)
+    res["git_commit"] = _git_commit()
     res["task_seconds"] = task_seconds(tasks, {**walls_old, **walls})
     (out / "results.json").write_text(json.dumps(res, indent=1, default=float) + "\n",
                                       encoding="utf-8")
     (out / "results.md").write_text(to_markdown(res), encoding="utf-8")
     return res
+
+
+def _git_commit() -> str | None:
+    """The colav checkout's commit (for the table of acceptance runs), None outside one."""
+    import subprocess
+
+    try:
+        r = subprocess.run(["git", "rev-parse", "HEAD"], cwd=Path(__file__).parent,
+                           capture_output=True, text=True, timeout=10)
+    except (OSError, subprocess.SubprocessError):
+        return None
+    return r.stdout.strip() or None if r.returncode == 0 else None
 
 
 def summarise(tasks: list[Task], rows: dict, policy: str, compare: str | None, which: str,
@@ -696,5 +709,6 @@ def to_markdown(res: dict) -> str:
                 lines.append(f"| {p} | {g} | " + " | ".join(
                     f"{100 * a[k]['value']:.1f} % ({a[k]['k']}/{a[k]['n']})"
                     for k in ("success", "collision", "grounding", "compliance")) + " |")
-    lines += ["", f"Wall time {res.get('wall_time', 0):.0f} s."]
+    lines += ["", f"Wall time {res.get('wall_time', 0):.0f} s; colav commit "
+              f"{res.get('git_commit') or 'unknown'}."]
     return "\n".join(lines) + "\n"
