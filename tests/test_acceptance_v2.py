@@ -249,3 +249,21 @@ def test_quick_run_of_the_empty_part_and_resume(tmp_path):
     with pytest.raises(ConfigError, match="resume"):
         av.run_acceptance_v2("los-path", out=tmp_path, validation=False, quick=True,
                              parts=("empty",), compare=None, progress=False, resume=True)
+
+
+def test_quick_give_way_part_with_the_sbmpc_row(tmp_path):
+    res = av.run_acceptance_v2("hold_course", out=tmp_path, quick=True, parts=("give_way",),
+                               progress=False, jobs=1)
+    bars = {b["id"]: b for b in res["bars"]}
+    assert set(bars) == {"give_way_compliance", "spread_give_way_compliance", "sbmpc_give_way"}
+    g = bars["give_way_compliance"]
+    assert g["n"] == 4 and g["status"] == av.bar_status(g["value"], ">=", 0.90)
+    s = bars["sbmpc_give_way"]
+    assert s["sbmpc"]["compliance"]["n"] == 4
+    assert s["value"] == pytest.approx(g["value"] - s["sbmpc"]["compliance"]["value"])
+    assert s["comparison"] == av.compare_status(res["measures"]["give_way"]["all"],
+                                                res["compare_measures"]["give_way"]["all"])
+    # the acceptance set: seeds from 5,000,000 at heading 0 (main) and 180 (quick spread)
+    seeds = {r["seed"] for f in (tmp_path / "tasks").glob("*.json")
+             for r in json.loads(f.read_text())["rows"]}
+    assert seeds == {5_000_000 + k for k in range(4)}
