@@ -100,3 +100,33 @@ def test_planner_policy_replans_every_interval_and_applies_the_offset_to_the_liv
     assert all(c[1] == 1 for c in planner.calls)
     assert info["cross_track_error"] == pytest.approx(150.0 * math.tan(math.radians(30)), abs=2.0)
     assert abs(math.degrees(wrap_angle(env.unwrapped.world.own.psi))) < 1.0
+
+
+def test_planner_land_holds_the_static_circles():
+    """A planner's land picture holds the world's static circles as circumscribed polygons
+    (every point of the circle inside or on them, nothing farther than r / cos(pi/16)), next to
+    its land polygons; no obstacles give None; built once per world."""
+    import shapely
+
+    from colav.baselines.base import CIRCLE_SIDES, own_picture, planner_land
+    from colav.envs.colav_env import ColavEnv
+    from colav.world.obstacles import StaticCircles, StaticPolygons
+
+    env = ColavEnv(scenario="moving_obstacles")
+    env.reset(seed=0)
+    w = env.unwrapped.world
+    assert len(w.circles) > 0
+    land = planner_land(w)
+    assert land is planner_land(w) and own_picture(w)[1].land is land
+    assert len(land) == len(w.circles) + len(w.polygons)
+    union = shapely.union_all(land.geometries)
+    ang = np.linspace(0.0, 2.0 * math.pi, 50)
+    own = land.geometries[len(w.polygons):]
+    for c, r, g in zip(w.circles.centers, w.circles.radii, own):
+        rim = shapely.points(c[0] + r * np.cos(ang), c[1] + r * np.sin(ang))
+        assert np.all(shapely.distance(union, rim) < 1e-9)          # inside or on
+        vertex = r / math.cos(math.pi / CIRCLE_SIDES)               # farthest point: a vertex
+        assert g.contains(shapely.Point(c + 0.999 * vertex * np.array([1.0, 0.0])))
+        assert not g.contains(shapely.Point(c + 1.001 * vertex * np.array([1.0, 0.0])))
+    w.circles, w.polygons = StaticCircles.empty(), StaticPolygons()
+    assert planner_land(w) is None

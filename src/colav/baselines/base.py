@@ -159,6 +159,41 @@ class CourseSpeedController:
 
 
 # -- the own-ship policy -----------------------------------------------------------------------
+CIRCLE_SIDES = 16
+"""Sides of the regular polygon that stands for a static circle in a planner's land picture;
+its vertices lie at ``r / cos(pi / CIRCLE_SIDES)`` so that it contains the circle (a planner
+that keeps clear of it keeps clear of the circle; 2 % larger for 16 sides). Source: colav
+choice."""
+
+_LAND_CACHE: dict = {}
+
+
+def planner_land(world):
+    """The static obstacles of ``world`` as one :class:`~colav.world.obstacles.StaticPolygons`
+    for a planner's picture (SB-MPC's grounding cost): its land polygons and its static circles
+    (the training sea's obstacles, a case's circles) as circumscribed regular polygons; None
+    when it has neither. Built once per world's obstacle objects (cached)."""
+    circles, polygons = world.circles, world.polygons
+    n_c = 0 if circles is None else len(circles)
+    if not n_c:
+        return polygons if polygons is not None and len(polygons) else None
+    key = id(world)
+    hit = _LAND_CACHE.get(key)
+    if hit is not None and hit[0] is circles and hit[1] is polygons:
+        return hit[2]
+    from colav.world.obstacles import StaticPolygons
+
+    ang = 2.0 * math.pi * np.arange(CIRCLE_SIDES) / CIRCLE_SIDES
+    ring = np.stack([np.cos(ang), np.sin(ang)], -1) / math.cos(math.pi / CIRCLE_SIDES)
+    shapes = [c + r * ring for c, r in zip(circles.centers, circles.radii)]
+    base = list(polygons.geometries) if polygons is not None and len(polygons) else []
+    land = StaticPolygons(base + shapes)
+    if len(_LAND_CACHE) > 256:
+        _LAND_CACHE.clear()
+    _LAND_CACHE[key] = (circles, polygons, land)
+    return land
+
+
 def own_picture(world) -> tuple[ShipState, Traffic]:
     """The own ship's state and the traffic picture from its bridge (a World)."""
     o = world.own
@@ -167,7 +202,7 @@ def own_picture(world) -> tuple[ShipState, Traffic]:
     own = ShipState(o.x, o.y, math.atan2(vy, vx) if (vx or vy) else o.psi, math.hypot(vx, vy),
                     world.hull_length, world.hull_beam, heading=o.psi)
     sh = world.ships
-    land = world.polygons if len(world.polygons) else None
+    land = planner_land(world)
     if not len(sh):
         return own, Traffic(np.zeros((0, 2)), np.zeros((0, 2)), np.zeros(0), np.zeros(0), land)
     return own, Traffic(np.array(sh.position, float), np.array(sh.velocity, float),

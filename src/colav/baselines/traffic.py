@@ -65,7 +65,7 @@ from typing import Any
 import numpy as np
 
 from colav import kernels as _kernels
-from colav.baselines.base import KEEP, Command, ShipState, Traffic
+from colav.baselines.base import KEEP, Command, ShipState, Traffic, planner_land
 from colav.config import ConfigError, check_range
 from colav.geometry import TWO_PI
 from colav.kernels import _jit
@@ -529,7 +529,7 @@ class PlannedTargetShips(TargetShips):
             others = rows[1:] - 1
             sizes = self._sizes[k] = (np.concatenate([[w.hull_length], self.lengths[others]]),
                                       np.concatenate([[w.hull_beam], self.beams[others]]), w)
-        land = w.polygons if len(w.polygons) else None
+        land = planner_land(w)
         j = self._slot[k]
         course, x, y = float(self._chi[j]), float(self._x[j]), float(self._y[j])
         me = ShipState(x, y, course, float(self._u[j]), float(self.lengths[k]),
