@@ -72,7 +72,7 @@ class ColavParallelEnv(ParallelEnv):
         obs, info = self.core.reset(seed)
         self.agents = list(self.possible_agents)
         return (dict(zip(self.agents, obs)),
-                dict(zip(self.agents, _agent_infos(info, range(len(self.agents))))))
+                dict(zip(self.agents, _agent_infos(info, None))))
 
     def step(self, actions: dict):
         if not self.agents:
@@ -81,31 +81,60 @@ class ColavParallelEnv(ParallelEnv):
         if not isinstance(actions, dict):
             raise ValueError(f"actions must be a dict agent -> action, got "
                              f"{type(actions).__name__}")
+        everyone = len(live) == len(self.possible_agents)
+        # the fast path: the live agents' keys exactly, stacked into one (live, 2) array in
+        # agent order; anything else (a missing, unknown or ended key, a ragged or
+        # badly-shaped action) goes to _check_actions, which names the agent at fault
+        v = None
+        if len(actions) == len(live) and actions.keys() == set(live):
+            try:
+                v = np.array([actions[name] for name in live], np.float64)
+            except (ValueError, TypeError):
+                v = None
+            if v is not None and v.shape != (len(live), 2):
+                v = None
+        if v is None:
+            v = self._check_actions(actions, live)
+        if everyone:
+            a, idx = v, None
+        else:
+            idx = [self._index[n] for n in live]
+            a = np.zeros((len(self.possible_agents), 2))
+            a[idx] = v
+        obs, rew, term, trunc, info = self.core.step_arrays(a)
+        rew, term, trunc = rew.tolist(), term.tolist(), trunc.tolist()
+        if idx is None:  # every agent live: the rows in agent order
+            o, ended = obs, any(term) or any(trunc)
+        else:
+            o = [obs[k] for k in idx]
+            rew, term, trunc = ([c[k] for k in idx] for c in (rew, term, trunc))
+            ended = True
+        out = (dict(zip(live, o)), dict(zip(live, rew)), dict(zip(live, term)),
+               dict(zip(live, trunc)), dict(zip(live, _agent_infos(info, idx))))
+        self.agents = ([n for n, te, tr in zip(live, term, trunc) if not (te or tr)]
+                       if ended else list(live))
+        return out
+
+    def _check_actions(self, actions: dict, live: list[str]) -> np.ndarray:
+        """The live agents' actions ``(live, 2)`` in agent order, or ``ValueError`` naming the
+        first agent at fault (an unknown or ended key in ``actions`` order, then a missing
+        action or one of the wrong shape in agent order)."""
         for key in actions:
             if key not in self._index:
                 raise ValueError(f"unknown agent {key!r} in actions; agents: "
                                  f"{', '.join(self.possible_agents)}")
             if key not in live:
                 raise ValueError(f"agent {key!r} has ended; it takes no action")
-        a = np.zeros((len(self.possible_agents), 2))
-        for name in live:
+        a = np.zeros((len(live), 2))
+        for j, name in enumerate(live):
             if name not in actions:
                 raise ValueError(f"agent {name!r} has no action (every live agent needs one)")
             v = np.asarray(actions[name], np.float64)
             if v.shape != (2,):
                 raise ValueError(f"agent {name!r}: action must have shape (2,), got "
                                  f"{v.shape}")
-            a[self._index[name]] = v
-        obs, rew, term, trunc, info = self.core.step_arrays(a)
-        idx = [self._index[n] for n in live]
-        rew, term, trunc = rew.tolist(), term.tolist(), trunc.tolist()
-        out = ({n: obs[k] for n, k in zip(live, idx)},
-               {n: rew[k] for n, k in zip(live, idx)},
-               {n: term[k] for n, k in zip(live, idx)},
-               {n: trunc[k] for n, k in zip(live, idx)},
-               dict(zip(live, _agent_infos(info, idx))))
-        self.agents = [n for n, k in zip(live, idx) if not (term[k] or trunc[k])]
-        return out
+            a[j] = v
+        return a
 
     def render(self):
         return None
@@ -120,15 +149,23 @@ class ColavParallelEnv(ParallelEnv):
 
 
 def _agent_infos(info: dict, rows) -> list[dict]:
-    """The per-agent info dicts of the learner rows ``rows`` (arrays to lists once: cheaper
-    than indexing numpy scalars per agent)."""
-    cols = {key: info[key].tolist() for key in _SCALARS}
-    terms = {key: v.tolist() for key, v in info["reward_terms"].items()}
+    """The per-agent info dicts of the learner rows ``rows`` (``None``: every row), built from
+    Python lists (arrays to lists once, rows by ``zip``: cheaper than indexing numpy scalars
+    or one comprehension per key and agent)."""
+    cols = [info[key].tolist() for key in _SCALARS]
+    terms = info["reward_terms"]
+    names = tuple(terms)
+    tcols = [v.tolist() for v in terms.values()]
+    verdicts = info["verdicts"]
+    if rows is not None:
+        cols = [[c[k] for k in rows] for c in cols]
+        tcols = [[c[k] for k in rows] for c in tcols]
+        verdicts = [verdicts[k] for k in rows]
     out = []
-    for k in rows:
-        d = {key: c[k] for key, c in cols.items()}
-        d["reward_terms"] = {key: c[k] for key, c in terms.items()}
-        if info["verdicts"][k] is not None:
-            d["verdicts"] = info["verdicts"][k]
+    for vals, tvals, ver in zip(zip(*cols), zip(*tcols), verdicts):
+        d = dict(zip(_SCALARS, vals))
+        d["reward_terms"] = dict(zip(names, tvals))
+        if ver is not None:
+            d["verdicts"] = ver
         out.append(d)
     return out
