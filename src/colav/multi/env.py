@@ -20,6 +20,7 @@ except ImportError as exc:  # pragma: no cover - exercised without the extra onl
 
 from colav.multi.core import MultiShipCore
 
+# the per-agent info entries, in the order _agent_infos unpacks them
 _SCALARS = ("collision", "reached_goal", "progress", "cross_track_error", "goal_distance",
             "time")
 
@@ -150,22 +151,22 @@ class ColavParallelEnv(ParallelEnv):
 
 def _agent_infos(info: dict, rows) -> list[dict]:
     """The per-agent info dicts of the learner rows ``rows`` (``None``: every row), built from
-    Python lists (arrays to lists once, rows by ``zip``: cheaper than indexing numpy scalars
-    or one comprehension per key and agent)."""
+    Python lists (arrays to lists once, the reward terms as one ``(agents, terms)`` list, rows
+    by ``zip`` and dict displays: cheaper than indexing numpy scalars or one comprehension per
+    key and agent)."""
     cols = [info[key].tolist() for key in _SCALARS]
     terms = info["reward_terms"]
     names = tuple(terms)
-    tcols = [v.tolist() for v in terms.values()]
+    trows = np.array(list(terms.values()), np.float64).reshape(len(names), -1).T.tolist()
     verdicts = info["verdicts"]
     if rows is not None:
         cols = [[c[k] for k in rows] for c in cols]
-        tcols = [[c[k] for k in rows] for c in tcols]
+        trows = [trows[k] for k in rows]
         verdicts = [verdicts[k] for k in rows]
-    out = []
-    for vals, tvals, ver in zip(zip(*cols), zip(*tcols), verdicts):
-        d = dict(zip(_SCALARS, vals))
-        d["reward_terms"] = dict(zip(names, tvals))
-        if ver is not None:
-            d["verdicts"] = ver
-        out.append(d)
+    out = [{"collision": c, "reached_goal": r, "progress": p, "cross_track_error": x,
+            "goal_distance": g, "time": t, "reward_terms": dict(zip(names, tv))}
+           for c, r, p, x, g, t, tv in zip(*cols, trows)]
+    for d, v in zip(out, verdicts):
+        if v is not None:
+            d["verdicts"] = v
     return out
