@@ -56,6 +56,7 @@ def test_shipped_lane_file_matches_the_traffic_model():
             {name: rec["key"] for name, rec in shipped[region].items()}
 
 
+@pytest.mark.slow  # 24 s on the 2-core machine: it routes the Froan lanes again
 def test_write_lane_file_writes_only_where_told(tmp_path):
     package_file = PACKAGE_FILES / LANE_FILE
     before = package_file.stat().st_mtime_ns
