@@ -65,3 +65,13 @@ def test_shipped_multi_agent_command_rebuilds_the_multi_config():
     assert (got.scenario, got.n_ships, tuple(got.roles), got.scenes, got.ended) == (
         "sea", 3, ("learner", "learner", "sbmpc"), 8, "scene")
     assert got.scenario_options == {"start_distance": [3000, 4000]}
+
+
+@pytest.mark.parametrize("name", ["thesis", "thesis-batched"])
+def test_the_v2_mix_trains_with_the_thesis_settings(name):
+    """colav/Mixed-v0 (issue [2.7]) has the thesis PPO settings of its hyperparameter set."""
+    pytest.importorskip("stable_baselines3")
+    from colav.training import load_hyperparams
+
+    assert load_hyperparams(name, "colav/Mixed-v0") == load_hyperparams(
+        name, "colav/MovingObstacles-v0")

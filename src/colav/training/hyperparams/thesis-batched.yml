@@ -20,3 +20,5 @@ colav/MovingObstacles-v0: &thesis_batched
   max_grad_norm: 0.5
   policy_kwargs: "dict(net_arch=dict(pi=[64, 64], vf=[64, 64]), activation_fn=nn.Tanh)"
 colav/Curriculum-v0: *thesis_batched
+# the v2 scenario mix (colav.scenarios.mixed, issue [2.7]): the same settings
+colav/Mixed-v0: *thesis_batched

@@ -28,3 +28,5 @@ colav/MovingObstacles-v0: &thesis
   policy_kwargs: "dict(net_arch=dict(pi=[64, 64], vf=[64, 64]), activation_fn=nn.Tanh)"
 # The training mixture (colav.envs.curriculum) uses the same settings.
 colav/Curriculum-v0: *thesis
+# The v2 scenario mix (colav.scenarios.mixed, issue [2.7]) uses the same settings.
+colav/Mixed-v0: *thesis
