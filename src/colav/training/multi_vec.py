@@ -443,19 +443,15 @@ def resume_multi(run_dir, total_timesteps: int | None = None) -> Path:
     ``total_timesteps`` extends it; a finished run raises
     :class:`~colav.training.ppo.RunFinishedError`; a run with no model restarts from
     scratch). The scenes are re-seeded ``seed + steps + r`` at the resume step."""
-    import torch
-    from stable_baselines3.common.utils import set_random_seed
-
-    from colav.training.callbacks import ColavCallback
     from colav.training.config import check_count
     from colav.training.ppo import (
         RunFinishedError,
-        _learn,
         _newest_model,
         _say,
         _set_aside,
         _update_size,
         _whole_updates,
+        continue_training,
     )
 
     run_dir = Path(run_dir)
@@ -493,23 +489,10 @@ def resume_multi(run_dir, total_timesteps: int | None = None) -> Path:
         cfg = dataclasses.replace(cfg, total_timesteps=total)
         full["train"] = dataclasses.asdict(cfg)
         (run_dir / "config.json").write_text(json.dumps(full, indent=2, default=str))
-    segment = len(list((run_dir / "monitor").glob("rank0.s*.monitor.csv")))
-    torch.set_num_threads(cfg.torch_threads)
-    set_random_seed(cfg.seed + steps)
-    venv = make_multi_vec_env(cfg, multi, run_dir, segment, int(multi.scenes))
-    venv.seed(cfg.seed + steps)
-    model.set_env(venv)
-    _link(model, venv)
-    model.tensorboard_log = str(run_dir / "tb")
-    cb = ColavCallback(run_dir, total, cfg.checkpoint_freq, cfg.progress_bar,
-                       cfg.stop_rule, cfg.stop_window, cfg.plateau_tol)
-    with open(run_dir / "train.log", "a", encoding="utf-8") as fh:
-        fh.write(f"resumed from {start.name} at {steps} steps\n")
-    try:
-        _learn(model, cb, total, run_dir, reset=False)
-        _log_ghosts(run_dir, venv)
-    finally:
-        venv.close()
+    continue_training(model, cfg, run_dir, total, steps, start.name,
+                      lambda segment: make_multi_vec_env(cfg, multi, run_dir, segment,
+                                                         int(multi.scenes)),
+                      link=_link, after=lambda venv: _log_ghosts(run_dir, venv))
     return run_dir
 
 

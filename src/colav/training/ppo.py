@@ -540,19 +540,32 @@ def resume(run_dir, total_timesteps: int | None = None) -> Path:
     if end != total:
         _say(f"training goes on in whole PPO updates of {update} env steps from {start.name} "
              f"at {steps} steps, so it ends at {end} steps (total {total})", run_dir)
+    continue_training(model, cfg, run_dir, total, steps, start.name,
+                      lambda segment: make_vec_env(cfg, n_envs, run_dir, segment=segment))
+    return run_dir
+
+
+def continue_training(model: PPO, cfg: TrainConfig, run_dir: Path, total: int, steps: int,
+                      start_name: str, make_venv, link=None, after=None) -> None:
+    """Go on training a loaded ``model`` from ``steps`` to ``total`` on a new vec env
+    ``make_venv(segment)`` (its Monitor files the next segment), seeded ``seed + steps``;
+    ``link(model, venv)`` is called once it is set, ``after(venv)`` once training is done."""
     segment = len(list((run_dir / "monitor").glob("rank0.s*.monitor.csv")))
     torch.set_num_threads(cfg.torch_threads)
     set_random_seed(cfg.seed + steps)
-    venv = make_vec_env(cfg, n_envs, run_dir, segment=segment)
+    venv = make_venv(segment)
     venv.seed(cfg.seed + steps)
     model.set_env(venv)
+    if link is not None:
+        link(model, venv)
     model.tensorboard_log = str(run_dir / "tb")
     cb = ColavCallback(run_dir, total, cfg.checkpoint_freq, cfg.progress_bar,
                        cfg.stop_rule, cfg.stop_window, cfg.plateau_tol)
     with open(run_dir / "train.log", "a", encoding="utf-8") as fh:
-        fh.write(f"resumed from {start.name} at {steps} steps\n")
+        fh.write(f"resumed from {start_name} at {steps} steps\n")
     try:
         _learn(model, cb, total, run_dir, reset=False)
+        if after is not None:
+            after(venv)
     finally:
         venv.close()
-    return run_dir
