@@ -376,25 +376,20 @@ def train_multi(cfg, multi: MultiTrainConfig, out_dir) -> Path:
     ``n_envs`` is ignored and recorded as the slot count M x learners. Total steps are agent
     steps (every slot step, ghosts included), rounded up to whole PPO updates.
     """
-    from colav.training.config import check_count, load_hyperparams
+    from colav.training.config import load_hyperparams
     from colav.training.ppo import (
         _full_config,
-        _models_in,
         _rounding_note,
         _say,
         _set_aside,
         _update_size,
         _whole_updates,
+        check_new_run,
+        requested_steps,
     )
 
     run_dir = Path(out_dir)
-    if cfg.init_policy is not None and cfg.init_model is not None:
-        raise ConfigError("init_policy and init_model are exclusive: give one warm start")
-    restart = (run_dir / "config.json").exists()
-    if restart and _models_in(run_dir):
-        raise FileExistsError(f"{run_dir} already holds a run ({_models_in(run_dir)}); "
-                              f"continue it with colav train --resume {run_dir}, or choose "
-                              f"another --out")
+    restart = check_new_run(cfg, run_dir)
     hp = load_hyperparams(cfg.hyperparams, cfg.env_id)
     probe = MultiSeatVecEnv(1, {**multi.core_kwargs(), "reward": cfg.reward,
                                 **dict(cfg.env_kwargs)}, multi.ended)
@@ -403,12 +398,7 @@ def train_multi(cfg, multi: MultiTrainConfig, out_dir) -> Path:
     scenes = scene_count(multi, hp, probe.L)
     multi = dataclasses.replace(multi, scenes=scenes)
     n_envs = scenes * probe.L
-    if cfg.total_timesteps is not None:
-        requested, what = int(cfg.total_timesteps), "total_timesteps (--steps)"
-    else:
-        requested = check_count("n_timesteps of the hyperparameter set",
-                                int(float(hp.get("n_timesteps", 1_000_000))))
-        what = "the hyperparameter set's n_timesteps"
+    requested, what = requested_steps(cfg, hp)
     total = _whole_updates(requested, _update_size(hp, n_envs))
     cfg = dataclasses.replace(cfg, n_envs=n_envs, total_timesteps=total, vec_env="multi")
     full = _full_config(dataclasses.replace(cfg, vec_env="auto"), hp)

@@ -368,6 +368,33 @@ def learn_from_start(model: PPO, cfg: TrainConfig, run_dir: Path) -> None:
     _learn(model, cb, int(cfg.total_timesteps), run_dir, reset=True)
 
 
+def check_new_run(cfg: TrainConfig, run_dir: Path) -> bool:
+    """Refuse what a new run cannot start from (two warm starts, a missing ``init_model``, a
+    directory that holds a model: :func:`resume` continues it), before anything is written;
+    returns whether ``run_dir`` holds a run that died before its first checkpoint."""
+    if cfg.init_policy is not None and cfg.init_model is not None:
+        raise ConfigError("init_policy and init_model are exclusive: give one warm start")
+    if cfg.init_model is not None:
+        _init_model_path(cfg.init_model)
+    restart = (run_dir / "config.json").exists()
+    if restart and _models_in(run_dir):
+        raise FileExistsError(f"{run_dir} already holds a run ({_models_in(run_dir)}); "
+                              f"continue it with resume() / colav train --resume {run_dir}, "
+                              f"or choose another --out")
+    return restart
+
+
+def requested_steps(cfg: TrainConfig, hp: dict) -> tuple[int, str]:
+    """The total steps asked for (``cfg.total_timesteps``, else the hyperparameter set's
+    ``n_timesteps``) and what asked for it, for the rounding note."""
+    if cfg.total_timesteps is not None:
+        return int(cfg.total_timesteps), "total_timesteps (--steps)"
+    raw = hp.get("n_timesteps", 1_000_000)
+    return (check_count("n_timesteps of the hyperparameter set",
+                        int(raw) if float(raw).is_integer() else raw),
+            "the hyperparameter set's n_timesteps")
+
+
 def train(cfg: TrainConfig, out_dir) -> Path:
     """Train a PPO agent; returns the run directory.
 
@@ -378,24 +405,10 @@ def train(cfg: TrainConfig, out_dir) -> Path:
     restarted from scratch, its partial files moved to ``discarded/attempt<k>``.
     """
     run_dir = Path(out_dir)
-    if cfg.init_policy is not None and cfg.init_model is not None:
-        raise ConfigError("init_policy and init_model are exclusive: give one warm start")
-    if cfg.init_model is not None:
-        _init_model_path(cfg.init_model)  # fail before anything is written
-    restart = (run_dir / "config.json").exists()
-    if restart and _models_in(run_dir):
-        raise FileExistsError(f"{run_dir} already holds a run ({_models_in(run_dir)}); "
-                              f"continue it with resume() / colav train --resume {run_dir}, "
-                              f"or choose another --out")
+    restart = check_new_run(cfg, run_dir)
     hp = load_hyperparams(cfg.hyperparams, cfg.env_id)
     n_envs = check_count("n_envs", cfg.n_envs or hp.get("n_envs", 8))
-    if cfg.total_timesteps is not None:
-        requested, what = int(cfg.total_timesteps), "total_timesteps (--steps)"
-    else:
-        raw = hp.get("n_timesteps", 1_000_000)
-        requested = check_count("n_timesteps of the hyperparameter set",
-                                int(raw) if float(raw).is_integer() else raw)
-        what = "the hyperparameter set's n_timesteps"
+    requested, what = requested_steps(cfg, hp)
     total = _whole_updates(requested, _update_size(hp, n_envs))
     cfg = dataclasses.replace(cfg, n_envs=n_envs, total_timesteps=total)
     full = _full_config(cfg, hp)  # builds the env once: a bad env config fails here
